@@ -1,0 +1,349 @@
+"""Energy densities F(kappa_1, kappa_2, kappa_3) of inextensible rods.
+
+All densities are scaled by the bending stiffness k (k1 for anisotropic rods), as in
+the paper.  A model is data: the coefficients of a polynomial in the material
+curvatures plus, optionally, a multiple of the Frenet curvature kappa.  That data is
+what the compiled kernels (:mod:`rodbvp.energy.kernels`) evaluate, so any density of
+this form -- the quadratic Kirchhoff energies ``eq:BendEnDens`` and ``eq:ABendEnDens``,
+the bend-twist coupling ``Fchiral``/``eq:sifichiral``, the cubic and quartic terms of
+``def:anisocubquaren`` -- plugs into the solver unchanged.  Models add with ``+``.
+
+For these energies (no kappa' dependence) the intrinsic torques are S_i = dF/dkappa_i
+and the Hamiltonian of ``def:piHam`` is H = -F.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Mapping
+
+import numpy as np
+
+from rodbvp.energy.kernels import MAX_EXPONENT, evaluate_energy
+
+#: A torque Jacobian dS/dkappa whose condition number exceeds 1 / SINGULAR_TOLERANCE
+#: at the model's reference curvatures cannot be inverted reliably for kappa'.
+SINGULAR_TOLERANCE = 1e-10
+
+#: Number of random curvature triples used to detect symmetry under rotations of the
+#: cross section (kappa_1, kappa_2) -> R(angle) (kappa_1, kappa_2).
+_SYMMETRY_SAMPLES = 4
+#: Relative tolerance of that symmetry test (round-off of a few polynomial terms).
+_SYMMETRY_RTOL = 1e-12
+
+
+class EnergyModelError(ValueError):
+    """An energy model was given parameters it cannot be built with."""
+
+
+Exponent = tuple[int, int, int]
+
+
+@dataclass(frozen=True)
+class EnergyModel:
+    """F = sum coef * k1^a k2^b k3^c + curvature_coef * |(k1, k2)|, scaled by k.
+
+    ``reference_curvatures`` is a state where the model is regular (its spontaneous
+    curvatures); it is where invertibility of dS/dkappa is checked on construction.
+    """
+
+    terms: Mapping[Exponent, float]
+    curvature_coef: float = 0.0
+    name: str = "energy"
+    parameters: Mapping[str, float] = field(default_factory=dict)
+    reference_curvatures: tuple[float, float, float] = (0.0, 0.0, 0.0)
+    #: False for term sets (couplings, anharmonic terms) that are added to a Kirchhoff
+    #: model and are no energy on their own; only complete models are checked.
+    complete: bool = True
+
+    def __post_init__(self) -> None:
+        for exponent, coef in self.terms.items():
+            if len(exponent) != 3 or any(int(e) != e or e < 0 for e in exponent):
+                raise EnergyModelError(
+                    f"{self.name}: term exponents must be three non-negative integers, got {exponent}"
+                )
+            if max(exponent) > MAX_EXPONENT:
+                raise EnergyModelError(
+                    f"{self.name}: exponent {max(exponent)} in term {exponent} exceeds "
+                    f"the supported maximum {MAX_EXPONENT}"
+                )
+            if not np.isfinite(coef):
+                raise EnergyModelError(f"{self.name}: coefficient of {exponent} is {coef}")
+        if self.complete:
+            self._check_invertible()
+
+    def _check_invertible(self) -> None:
+        reference = np.asarray(self.reference_curvatures, dtype=float)
+        hessian = self.torque_jacobian(reference)
+        condition = np.linalg.cond(hessian)
+        if not np.isfinite(condition) or condition * SINGULAR_TOLERANCE > 1.0:
+            raise EnergyModelError(
+                f"{self.name}: the torque Jacobian dS/dkappa is singular at the reference "
+                f"curvatures {tuple(reference)} (condition number {condition:.3g}); the "
+                "equilibrium equations need it invertible. Check the stiffness ratios and "
+                f"couplings {dict(self.parameters)}."
+            )
+
+    # -- data handed to the compiled kernels -------------------------------------
+    @property
+    def exponents(self) -> np.ndarray:
+        """(n, 3) int64 exponents of the polynomial part."""
+        if not self.terms:
+            return np.zeros((0, 3), dtype=np.int64)
+        return np.array(list(self.terms.keys()), dtype=np.int64).reshape(-1, 3)
+
+    @property
+    def coefficients(self) -> np.ndarray:
+        """(n,) float64 coefficients, in the order of :attr:`exponents`."""
+        return np.array(list(self.terms.values()), dtype=np.float64)
+
+    def kernel_data(self) -> tuple[np.ndarray, np.ndarray, float]:
+        """The arrays the compiled kernels take: (exponents, coefficients, curvature_coef)."""
+        return self.exponents, self.coefficients, float(self.curvature_coef)
+
+    # -- evaluation (NumPy-facing; the solver uses the compiled kernels) ---------
+    def _evaluate(self, kappa: np.ndarray):
+        kappa = np.asarray(kappa, dtype=float)
+        flat = kappa.reshape(3, -1)
+        exps, coefs, ccoef = self.kernel_data()
+        m = flat.shape[1]
+        F = np.empty(m)
+        S = np.empty((3, m))
+        G = np.empty((3, 3, m))
+        dG = np.empty((3, 3, 3, m))
+        s, g, dg = np.empty(3), np.empty((3, 3)), np.empty((3, 3, 3))
+        for col in range(m):
+            F[col] = evaluate_energy(flat[0, col], flat[1, col], flat[2, col], exps, coefs, ccoef, s, g, dg)
+            S[:, col], G[:, :, col], dG[:, :, :, col] = s, g, dg
+        shape = kappa.shape[1:]
+        return (
+            F.reshape(shape),
+            S.reshape((3,) + shape),
+            G.reshape((3, 3) + shape),
+            dG.reshape((3, 3, 3) + shape),
+        )
+
+    def density(self, kappa: np.ndarray) -> np.ndarray:
+        """Energy density F at kappa of shape (3,) or (3, m)."""
+        return self._evaluate(kappa)[0]
+
+    def intrinsic_torque(self, kappa: np.ndarray) -> np.ndarray:
+        """S_i = dF/dkappa_i (``def:Si``), shape like kappa."""
+        return self._evaluate(kappa)[1]
+
+    def torque_jacobian(self, kappa: np.ndarray) -> np.ndarray:
+        """G_ij = dS_i/dkappa_j, shape (3, 3) + kappa.shape[1:]."""
+        return self._evaluate(kappa)[2]
+
+    def hamiltonian(self, kappa: np.ndarray) -> np.ndarray:
+        """H = kappa_i' p_i - F = -F for energies without kappa' dependence (``def:piHam``)."""
+        return -self.density(kappa)
+
+    @property
+    def rotationally_symmetric(self) -> bool:
+        """True when F is invariant under rotations of the cross section.
+
+        Then a rotation of (e1, e2) about the tangent maps solutions to solutions: a
+        gauge symmetry that boundary-value problems must fix explicitly.
+        """
+        rng = np.random.default_rng(0)
+        kappa = rng.normal(size=(3, _SYMMETRY_SAMPLES))
+        angle = rng.uniform(0.3, 2.5)
+        rotated = kappa.copy()
+        rotated[0] = np.cos(angle) * kappa[0] - np.sin(angle) * kappa[1]
+        rotated[1] = np.sin(angle) * kappa[0] + np.cos(angle) * kappa[1]
+        F, Fr = self.density(kappa), self.density(rotated)
+        return bool(np.allclose(F, Fr, rtol=_SYMMETRY_RTOL, atol=_SYMMETRY_RTOL * np.abs(F).max()))
+
+    def __add__(self, other: "EnergyModel") -> "EnergyModel":
+        terms = dict(self.terms)
+        for exponent, coef in other.terms.items():
+            terms[exponent] = terms.get(exponent, 0.0) + coef
+        parameters = {**{f"{self.name}.{k}": v for k, v in self.parameters.items()},
+                      **{f"{other.name}.{k}": v for k, v in other.parameters.items()}}
+        return EnergyModel(
+            terms=terms,
+            curvature_coef=self.curvature_coef + other.curvature_coef,
+            name=f"{self.name}+{other.name}",
+            parameters=parameters,
+            reference_curvatures=(self if self.complete else other).reference_curvatures,
+            complete=self.complete or other.complete,
+        )
+
+
+def _positive(name: str, value: float, model: str) -> float:
+    value = float(value)
+    if not np.isfinite(value) or value <= 0.0:
+        raise EnergyModelError(f"{model}: stiffness ratio {name} must be positive and finite, got {value}")
+    return value
+
+
+def _finite(name: str, value: float, model: str) -> float:
+    value = float(value)
+    if not np.isfinite(value):
+        raise EnergyModelError(f"{model}: parameter {name} must be finite, got {value}")
+    return value
+
+
+def _quadratic(stiffness: tuple[float, float, float], spontaneous: tuple[float, float, float]) -> dict:
+    """Terms of sum_i chi_i/2 (kappa_i - c_i)^2, constants included (they enter H = -F)."""
+    terms: dict[Exponent, float] = {}
+    units = ((1, 0, 0), (0, 1, 0), (0, 0, 1))
+    constant = 0.0
+    for chi, c, unit in zip(stiffness, spontaneous, units):
+        square = tuple(2 * u for u in unit)
+        terms[square] = terms.get(square, 0.0) + 0.5 * chi
+        if c != 0.0:
+            terms[unit] = terms.get(unit, 0.0) - chi * c
+            constant += 0.5 * chi * c * c
+    if constant != 0.0:
+        terms[(0, 0, 0)] = constant
+    return terms
+
+
+def isotropic_kirchhoff(chi3: float = 2.0 / 3.0, c0: float = 0.0, c3: float = 0.0) -> EnergyModel:
+    """F = 1/2 (kappa - c0)^2 + chi3/2 (kappa_3 - c3)^2 (``eq:BendEnDens``), chi3 = k3/k.
+
+    The paper's figures use chi3 = 2/3 (the default).  With c0 != 0 the torque Jacobian
+    is singular wherever kappa = c0 (rotating the curvature vector at fixed |kappa| costs
+    nothing) and undefined at kappa = 0: the kappa' = G^{-1} S' form of the equations
+    needs kappa away from both, so the model is checked at kappa = 2 c0.
+    """
+    name = "isotropic"
+    chi3 = _positive("chi3", chi3, name)
+    c0 = _finite("c0", c0, name)
+    c3 = _finite("c3", c3, name)
+    terms = _quadratic((1.0, 1.0, chi3), (0.0, 0.0, c3))
+    if c0 != 0.0:
+        terms[(0, 0, 0)] = terms.get((0, 0, 0), 0.0) + 0.5 * c0 * c0
+    return EnergyModel(
+        terms=terms,
+        curvature_coef=-c0,
+        name=name,
+        parameters={"chi3": chi3, "c0": c0, "c3": c3},
+        reference_curvatures=(2.0 * c0, 0.0, c3),
+    )
+
+
+def bend_twist_coupling(chi13: float = 0.0, chi23: float = 0.0) -> EnergyModel:
+    """F_BT = chi13 kappa_1 kappa_3 + chi23 kappa_2 kappa_3 (``Fchiral``); not convex alone."""
+    name = "bend_twist"
+    chi13 = _finite("chi13", chi13, name)
+    chi23 = _finite("chi23", chi23, name)
+    return _unchecked(
+        {(1, 0, 1): chi13, (0, 1, 1): chi23}, name, {"chi13": chi13, "chi23": chi23}
+    )
+
+
+def anisotropic_kirchhoff(
+    chi2: float = 1.0,
+    chi3: float = 2.0 / 3.0,
+    c1: float = 0.0,
+    c2: float = 0.0,
+    c3: float = 0.0,
+    chi13: float = 0.0,
+    chi23: float = 0.0,
+) -> EnergyModel:
+    """F = 1/2(k1-c1)^2 + chi2/2 (k2-c2)^2 + chi3/2 (k3-c3)^2 (``eq:ABendEnDens``)
+    + chi13 k1 k3 + chi23 k2 k3 (``Fchiral``), scaled by k1.
+
+    The torque Jacobian [[1, 0, chi13], [0, chi2, chi23], [chi13, chi23, chi3]] must be
+    positive definite (a stable elastic response); otherwise the model is refused.
+    """
+    name = "anisotropic"
+    chi2 = _positive("chi2", chi2, name)
+    chi3 = _positive("chi3", chi3, name)
+    spontaneous = tuple(_finite(n, v, name) for n, v in (("c1", c1), ("c2", c2), ("c3", c3)))
+    chi13 = _finite("chi13", chi13, name)
+    chi23 = _finite("chi23", chi23, name)
+    stiffness = np.array([[1.0, 0.0, chi13], [0.0, chi2, chi23], [chi13, chi23, chi3]])
+    if np.linalg.eigvalsh(stiffness).min() <= SINGULAR_TOLERANCE * chi2 * chi3:
+        raise EnergyModelError(
+            f"{name}: the bend-twist couplings chi13={chi13}, chi23={chi23} make the stiffness "
+            f"matrix [[1, 0, chi13], [0, chi2, chi23], [chi13, chi23, chi3]] with chi2={chi2}, "
+            f"chi3={chi3} not positive definite; reduce the couplings below "
+            "chi13^2 chi2 + chi23^2 < chi2 chi3."
+        )
+    terms = _quadratic((1.0, chi2, chi3), spontaneous)
+    terms[(1, 0, 1)] = chi13
+    terms[(0, 1, 1)] = chi23
+    return EnergyModel(
+        terms={k: v for k, v in terms.items() if v != 0.0},
+        name=name,
+        parameters={"chi2": chi2, "chi3": chi3, "c1": spontaneous[0], "c2": spontaneous[1],
+                    "c3": spontaneous[2], "chi13": chi13, "chi23": chi23},
+        reference_curvatures=spontaneous,
+    )
+
+
+def _unchecked(terms: dict, name: str, parameters: dict) -> EnergyModel:
+    """A term set that is meant to be added to a Kirchhoff model (the sum is checked)."""
+    return EnergyModel(
+        terms={k: v for k, v in terms.items() if v != 0.0},
+        name=name,
+        parameters=parameters,
+        complete=False,
+    )
+
+
+def anisotropic_cubic(kC1=0.0, kC2=0.0, kC13=0.0, kC23=0.0, kC3=0.0) -> EnergyModel:
+    """F_AC = kC1 k1^3 + kC2 k2^3 + (kC13 k1^2 + kC23 k2^2) k3 + kC3 k3^3 (``def:anisocubquaren``)."""
+    p = {"kC1": kC1, "kC2": kC2, "kC13": kC13, "kC23": kC23, "kC3": kC3}
+    p = {k: _finite(k, v, "cubic") for k, v in p.items()}
+    terms = {(3, 0, 0): p["kC1"], (0, 3, 0): p["kC2"], (2, 0, 1): p["kC13"],
+             (0, 2, 1): p["kC23"], (0, 0, 3): p["kC3"]}
+    return _unchecked(terms, "cubic", p)
+
+
+def anisotropic_quartic(kQ1=0.0, kQ2=0.0, kQ13=0.0, kQ23=0.0, kQ33=0.0) -> EnergyModel:
+    """F_AQ = kQ1 k1^4 + kQ2 k2^4 + (kQ13 k1^2 + kQ23 k2^2) k3^2 + kQ33 k3^4 (``def:anisocubquaren``)."""
+    p = {"kQ1": kQ1, "kQ2": kQ2, "kQ13": kQ13, "kQ23": kQ23, "kQ33": kQ33}
+    p = {k: _finite(k, v, "quartic") for k, v in p.items()}
+    terms = {(4, 0, 0): p["kQ1"], (0, 4, 0): p["kQ2"], (2, 0, 2): p["kQ13"],
+             (0, 2, 2): p["kQ23"], (0, 0, 4): p["kQ33"]}
+    return _unchecked(terms, "quartic", p)
+
+
+def isotropic_cubic(kC: float = 0.0, kC3: float = 0.0) -> EnergyModel:
+    """F_IC = kC kappa^2 kappa_3 + kC3 kappa_3^3 (isotropic: kappa^2 = k1^2 + k2^2)."""
+    p = {"kC": _finite("kC", kC, "isotropic_cubic"), "kC3": _finite("kC3", kC3, "isotropic_cubic")}
+    terms = {(2, 0, 1): p["kC"], (0, 2, 1): p["kC"], (0, 0, 3): p["kC3"]}
+    return _unchecked(terms, "isotropic_cubic", p)
+
+
+def isotropic_quartic(kQ: float = 0.0, kQ3: float = 0.0, kQ33: float = 0.0) -> EnergyModel:
+    """F_IQ = kQ kappa^4 + kQ3 kappa^2 kappa_3^2 + kQ33 kappa_3^4."""
+    p = {k: _finite(k, v, "isotropic_quartic") for k, v in (("kQ", kQ), ("kQ3", kQ3), ("kQ33", kQ33))}
+    terms = {(4, 0, 0): p["kQ"], (2, 2, 0): 2.0 * p["kQ"], (0, 4, 0): p["kQ"],
+             (2, 0, 2): p["kQ3"], (0, 2, 2): p["kQ3"], (0, 0, 4): p["kQ33"]}
+    return _unchecked(terms, "isotropic_quartic", p)
+
+
+#: Model constructors by the names configs use.
+MODELS = {
+    "isotropic": isotropic_kirchhoff,
+    "anisotropic": anisotropic_kirchhoff,
+}
+
+
+def model_from_config(config: Mapping[str, object]) -> EnergyModel:
+    """Build an energy model from a config table, e.g. ``{model = "isotropic", chi3 = 0.667}``.
+
+    Optional sub-tables ``cubic`` and ``quartic`` add the anharmonic terms.
+    """
+    config = dict(config)
+    kind = config.pop("model", "isotropic")
+    if kind not in MODELS:
+        raise EnergyModelError(f"unknown energy model {kind!r}; choose one of {sorted(MODELS)}")
+    extras = {key: config.pop(key) for key in ("cubic", "quartic") if key in config}
+    try:
+        model = MODELS[kind](**config)
+    except TypeError as error:
+        raise EnergyModelError(f"energy model {kind!r}: {error}") from None
+    builders = {
+        "cubic": isotropic_cubic if kind == "isotropic" else anisotropic_cubic,
+        "quartic": isotropic_quartic if kind == "isotropic" else anisotropic_quartic,
+    }
+    for key, table in extras.items():
+        model = model + builders[key](**dict(table))
+    return model

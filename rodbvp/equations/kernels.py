@@ -1,0 +1,330 @@
+"""Compiled right-hand side, Jacobians and observables of the equilibrium equations.
+
+Core equations (all quantities scaled by k; S = dF/dkappa, G = dS/dkappa, H = -F):
+
+    T        = kappa_2 S_1 - kappa_1 S_2                          (S_3' by eq:sym12)
+    kappa'   = G^{-1} (S_1', S_2', T)
+    W        = kappa_i S_i + H - nu = kappa.S - F - nu           (F_3 = -W, eq:F3)
+    S_1''    =  S_2 kappa_3' + 2 kappa_3 S_2' - kappa_2' S_3 - kappa_2 T
+                - kappa_1 (W + kappa_3 S_3) + kappa_3^2 S_1      (E_2 = 0, eq:EL12)
+    S_2''    = -S_1 kappa_3' - 2 kappa_3 S_1' + kappa_1' S_3 + kappa_1 T
+                - kappa_2 (W + kappa_3 S_3) + kappa_3^2 S_2      (E_1 = 0, eq:EL12)
+
+with the force in the material frame (``eq:vecF``)
+F_1 = -S_2' - kappa_3 S_1 + kappa_1 S_3, F_2 = S_1' - kappa_3 S_2 + kappa_2 S_3, F_3 = -W.
+
+Every derivative is propagated forward through the same intermediate quantities
+(a hand-written forward mode over the six inputs kappa_1..3, S_1', S_2', nu), so the
+Jacobian is exact and costs about one more pass than the right-hand side.  The
+independent variable is t = s / L on an interval of unit length; every derivative is
+scaled by the length L, so L can be a continuation or unknown parameter.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numba import njit
+
+from rodbvp.energy.kernels import evaluate_energy
+
+#: Number of core states and of forward-mode inputs (core states plus nu).
+N_CORE = 5
+N_INPUT = 6
+#: Index of nu among the forward-mode inputs.
+NU = 5
+#: Rows of the observables array returned by :func:`observables`.
+OBSERVABLES = (
+    "F1", "F2", "F3", "F_squared", "F_dot_S", "S1", "S2", "S3",
+    "energy_density", "kappa_dot_S",
+)
+
+
+@njit(cache=True)
+def _solve3(G, v, out):
+    """out = G^{-1} v for a 3x3 G by Cramer's rule (G is checked invertible upstream)."""
+    a, b, c = G[0, 0], G[0, 1], G[0, 2]
+    d, e, f = G[1, 0], G[1, 1], G[1, 2]
+    g, h, i = G[2, 0], G[2, 1], G[2, 2]
+    A = e * i - f * h
+    B = -(d * i - f * g)
+    C = d * h - e * g
+    det = a * A + b * B + c * C
+    out[0] = (A * v[0] + (c * h - b * i) * v[1] + (b * f - c * e) * v[2]) / det
+    out[1] = (B * v[0] + (a * i - c * g) * v[1] + (c * d - a * f) * v[2]) / det
+    out[2] = (C * v[0] + (b * g - a * h) * v[1] + (a * e - b * d) * v[2]) / det
+
+
+@njit(cache=True)
+def _core_point(core, nu, exps, coefs, ccoef, want_jac, work, f, J):
+    """Core right-hand side f (5,) at one point; with want_jac also J (5, 6) = df/d(core, nu).
+
+    ``work`` is a scratch dict of arrays created by :func:`_workspace`.  Returns the
+    forward-mode derivative arrays (kappa, S, P, T, W) for reuse by the reconstruction.
+    """
+    S, G, dG, u, v, tmp, dk, dP, dS, du, dT, dW, dA, Fvec, dF = work
+    k1, k2, k3 = core[0], core[1], core[2]
+    P1, P2 = core[3], core[4]
+    energy = evaluate_energy(k1, k2, k3, exps, coefs, ccoef, S, G, dG)
+    T = k2 * S[0] - k1 * S[1]
+    v[0], v[1], v[2] = P1, P2, T
+    _solve3(G, v, u)
+    W = k1 * S[0] + k2 * S[1] + k3 * S[2] - energy - nu
+    A = W + k3 * S[2]
+    f[0], f[1], f[2] = u[0], u[1], u[2]
+    f[3] = S[1] * u[2] + 2.0 * k3 * P2 - u[1] * S[2] - k2 * T - k1 * A + k3 * k3 * S[0]
+    f[4] = -S[0] * u[2] - 2.0 * k3 * P1 + u[0] * S[2] + k1 * T - k2 * A + k3 * k3 * S[1]
+    Fvec[0] = -P2 - k3 * S[0] + k1 * S[2]
+    Fvec[1] = P1 - k3 * S[1] + k2 * S[2]
+    Fvec[2] = -W
+    if not want_jac:
+        return energy, T, W
+    for x in range(N_INPUT):
+        dk[:, x] = 0.0
+        dP[:, x] = 0.0
+        if x < 3:
+            dk[x, x] = 1.0
+        elif x < 5:
+            dP[x - 3, x] = 1.0
+        for i in range(3):
+            dS[i, x] = G[i, 0] * dk[0, x] + G[i, 1] * dk[1, x] + G[i, 2] * dk[2, x]
+        dT[x] = dk[1, x] * S[0] + k2 * dS[0, x] - dk[0, x] * S[1] - k1 * dS[1, x]
+        # du = G^{-1} (dv - (dG . dk) u)
+        for i in range(3):
+            acc = 0.0
+            for j in range(3):
+                for l in range(3):
+                    acc += dG[i, j, l] * dk[l, x] * u[j]
+            tmp[i] = -acc
+        tmp[0] += dP[0, x]
+        tmp[1] += dP[1, x]
+        tmp[2] += dT[x]
+        _solve3(G, tmp, v)
+        du[0, x], du[1, x], du[2, x] = v[0], v[1], v[2]
+        # dW = d(kappa.S - F) - dnu = kappa . dS  (since dF = S . dkappa)
+        dW[x] = k1 * dS[0, x] + k2 * dS[1, x] + k3 * dS[2, x] - (1.0 if x == NU else 0.0)
+        dA[x] = dW[x] + dk[2, x] * S[2] + k3 * dS[2, x]
+        J[0, x], J[1, x], J[2, x] = du[0, x], du[1, x], du[2, x]
+        J[3, x] = (dS[1, x] * u[2] + S[1] * du[2, x] + 2.0 * (dk[2, x] * P2 + k3 * dP[1, x])
+                   - du[1, x] * S[2] - u[1] * dS[2, x] - dk[1, x] * T - k2 * dT[x]
+                   - dk[0, x] * A - k1 * dA[x]
+                   + 2.0 * k3 * dk[2, x] * S[0] + k3 * k3 * dS[0, x])
+        J[4, x] = (-dS[0, x] * u[2] - S[0] * du[2, x] - 2.0 * (dk[2, x] * P1 + k3 * dP[0, x])
+                   + du[0, x] * S[2] + u[0] * dS[2, x] + dk[0, x] * T + k1 * dT[x]
+                   - dk[1, x] * A - k2 * dA[x]
+                   + 2.0 * k3 * dk[2, x] * S[1] + k3 * k3 * dS[1, x])
+        dF[0, x] = -dP[1, x] - dk[2, x] * S[0] - k3 * dS[0, x] + dk[0, x] * S[2] + k1 * dS[2, x]
+        dF[1, x] = dP[0, x] - dk[2, x] * S[1] - k3 * dS[1, x] + dk[1, x] * S[2] + k2 * dS[2, x]
+        dF[2, x] = -dW[x]
+    return energy, T, W
+
+
+@njit(cache=True)
+def _workspace():
+    return (
+        np.empty(3), np.empty((3, 3)), np.empty((3, 3, 3)),  # S, G, dG
+        np.empty(3), np.empty(3), np.empty(3),  # u, v, tmp
+        np.empty((3, N_INPUT)), np.empty((2, N_INPUT)), np.empty((3, N_INPUT)),  # dk, dP, dS
+        np.empty((3, N_INPUT)), np.empty(N_INPUT), np.empty(N_INPUT),  # du, dT, dW
+        np.empty(N_INPUT), np.empty(3), np.empty((3, N_INPUT)),  # dA, Fvec, dF
+    )
+
+
+@njit(cache=True)
+def _cylindrical(S, Fvec, dS, dF, want_jac, out, dout):
+    """phi', z' about the force axis (eq:phipzp) and their derivatives d/d(core, nu)."""
+    F2 = Fvec[0] ** 2 + Fvec[1] ** 2 + Fvec[2] ** 2
+    Fm = np.sqrt(F2)
+    FS = Fvec[0] * S[0] + Fvec[1] * S[1] + Fvec[2] * S[2]
+    Jt = FS / Fm
+    S2 = S[0] ** 2 + S[1] ** 2 + S[2] ** 2
+    D = S2 - Jt * Jt
+    N = Fm * S[2] - Jt * Fvec[2]
+    out[0] = N / D
+    out[1] = Fvec[2] / Fm
+    if not want_jac:
+        return
+    for x in range(N_INPUT):
+        dFm = (Fvec[0] * dF[0, x] + Fvec[1] * dF[1, x] + Fvec[2] * dF[2, x]) / Fm
+        dFS = (dF[0, x] * S[0] + dF[1, x] * S[1] + dF[2, x] * S[2]
+               + Fvec[0] * dS[0, x] + Fvec[1] * dS[1, x] + Fvec[2] * dS[2, x])
+        dJ = dFS / Fm - FS * dFm / F2
+        dD = 2.0 * (S[0] * dS[0, x] + S[1] * dS[1, x] + S[2] * dS[2, x]) - 2.0 * Jt * dJ
+        dN = dFm * S[2] + Fm * dS[2, x] - dJ * Fvec[2] - Jt * dF[2, x]
+        dout[0, x] = dN / D - N * dD / (D * D)
+        dout[1, x] = dF[2, x] / Fm - Fvec[2] * dFm / F2
+
+
+@njit(cache=True)
+def _frame(q, kappa, out):
+    """Quaternion q' = q (0, kappa) / 2 and position Y' = e3(q) (def:Streqs)."""
+    w, x, y, z = q[0], q[1], q[2], q[3]
+    k1, k2, k3 = kappa[0], kappa[1], kappa[2]
+    out[0] = -0.5 * (x * k1 + y * k2 + z * k3)
+    out[1] = 0.5 * (w * k1 + y * k3 - z * k2)
+    out[2] = 0.5 * (w * k2 + z * k1 - x * k3)
+    out[3] = 0.5 * (w * k3 + x * k2 - y * k1)
+    out[4] = 2.0 * (x * z + w * y)
+    out[5] = 2.0 * (y * z - w * x)
+    out[6] = w * w - x * x - y * y + z * z
+
+
+@njit(cache=True)
+def _frame_jac(q, kappa, dq, dkappa):
+    """d(frame rhs)/dq (7, 4) and d/dkappa (7, 3)."""
+    w, x, y, z = q[0], q[1], q[2], q[3]
+    k1, k2, k3 = kappa[0], kappa[1], kappa[2]
+    dq[:, :] = 0.0
+    dkappa[:, :] = 0.0
+    dq[0, 1], dq[0, 2], dq[0, 3] = -0.5 * k1, -0.5 * k2, -0.5 * k3
+    dq[1, 0], dq[1, 2], dq[1, 3] = 0.5 * k1, 0.5 * k3, -0.5 * k2
+    dq[2, 0], dq[2, 1], dq[2, 3] = 0.5 * k2, -0.5 * k3, 0.5 * k1
+    dq[3, 0], dq[3, 1], dq[3, 2] = 0.5 * k3, 0.5 * k2, -0.5 * k1
+    dkappa[0, 0], dkappa[0, 1], dkappa[0, 2] = -0.5 * x, -0.5 * y, -0.5 * z
+    dkappa[1, 0], dkappa[1, 1], dkappa[1, 2] = 0.5 * w, -0.5 * z, 0.5 * y
+    dkappa[2, 0], dkappa[2, 1], dkappa[2, 2] = 0.5 * z, 0.5 * w, -0.5 * x
+    dkappa[3, 0], dkappa[3, 1], dkappa[3, 2] = -0.5 * y, 0.5 * x, 0.5 * w
+    dq[4, 0], dq[4, 1], dq[4, 2], dq[4, 3] = 2.0 * y, 2.0 * z, 2.0 * w, 2.0 * x
+    dq[5, 0], dq[5, 1], dq[5, 2], dq[5, 3] = -2.0 * x, -2.0 * w, 2.0 * z, 2.0 * y
+    dq[6, 0], dq[6, 1], dq[6, 2], dq[6, 3] = 2.0 * w, -2.0 * x, -2.0 * y, 2.0 * z
+
+
+@njit(cache=True)
+def _gather_core(y, col, codes, core):
+    for i in range(N_CORE):
+        core[i] = y[codes[i], col] if codes[i] >= 0 else 0.0
+
+
+@njit(cache=True)
+def evaluate_system(y, nu, length, codes, exps, coefs, ccoef, want_jac):
+    """dy/dt (n, m), and with want_jac df/dy (n, n, m) and df/d(nu, L) (n, 2, m).
+
+    ``codes`` is :attr:`rodbvp.equations.layout.StateLayout.codes`.
+    """
+    n, m = y.shape
+    dydt = np.zeros((n, m))
+    jac_y = np.zeros((n, n, m)) if want_jac else np.zeros((n, n, 0))
+    jac_p = np.zeros((n, 2, m)) if want_jac else np.zeros((n, 2, 0))
+    work = _workspace()
+    S, dS, Fvec, dF = work[0], work[8], work[13], work[14]
+    core = np.empty(N_CORE)
+    f = np.empty(N_CORE)
+    J = np.zeros((N_CORE, N_INPUT))
+    cyl = np.empty(2)
+    dcyl = np.zeros((2, N_INPUT))
+    fr = np.empty(7)
+    dfr_q = np.zeros((7, 4))
+    dfr_k = np.zeros((7, 3))
+    kappa = np.empty(3)
+    q = np.empty(4)
+    cyl_row, frame_row, plane_row = codes[5], codes[6], codes[7]
+    for col in range(m):
+        _gather_core(y, col, codes, core)
+        _core_point(core, nu, exps, coefs, ccoef, want_jac, work, f, J)
+        for i in range(N_CORE):
+            r = codes[i]
+            if r < 0:
+                continue
+            dydt[r, col] = length * f[i]
+            if want_jac:
+                jac_p[r, 0, col] = length * J[i, 5]
+                jac_p[r, 1, col] = f[i]
+                for jj in range(N_CORE):
+                    c = codes[jj]
+                    if c >= 0:
+                        jac_y[r, c, col] = length * J[i, jj]
+        if cyl_row >= 0:
+            _cylindrical(S, Fvec, dS, dF, want_jac, cyl, dcyl)
+            for i in range(2):
+                dydt[cyl_row + i, col] = length * cyl[i]
+                if want_jac:
+                    jac_p[cyl_row + i, 0, col] = length * dcyl[i, 5]
+                    jac_p[cyl_row + i, 1, col] = cyl[i]
+                    for jj in range(N_CORE):
+                        c = codes[jj]
+                        if c >= 0:
+                            jac_y[cyl_row + i, c, col] = length * dcyl[i, jj]
+        if frame_row >= 0:
+            for i in range(4):
+                q[i] = y[frame_row + i, col]
+            kappa[0], kappa[1], kappa[2] = core[0], core[1], core[2]
+            _frame(q, kappa, fr)
+            for i in range(7):
+                dydt[frame_row + i, col] = length * fr[i]
+                if want_jac:
+                    jac_p[frame_row + i, 1, col] = fr[i]
+            if want_jac:
+                _frame_jac(q, kappa, dfr_q, dfr_k)
+                for i in range(7):
+                    for jj in range(4):
+                        jac_y[frame_row + i, frame_row + jj, col] = length * dfr_q[i, jj]
+                    for jj in range(3):
+                        c = codes[jj]
+                        if c >= 0:
+                            jac_y[frame_row + i, c, col] = length * dfr_k[i, jj]
+        if plane_row >= 0:
+            psi = y[plane_row, col]
+            dydt[plane_row, col] = length * core[1]
+            dydt[plane_row + 1, col] = length * np.sin(psi)
+            dydt[plane_row + 2, col] = length * np.cos(psi)
+            if want_jac:
+                jac_y[plane_row, codes[1], col] = length
+                jac_y[plane_row + 1, plane_row, col] = length * np.cos(psi)
+                jac_y[plane_row + 2, plane_row, col] = -length * np.sin(psi)
+                jac_p[plane_row, 1, col] = core[1]
+                jac_p[plane_row + 1, 1, col] = np.sin(psi)
+                jac_p[plane_row + 2, 1, col] = np.cos(psi)
+    return dydt, jac_y, jac_p
+
+
+@njit(cache=True)
+def observables(y, nu, codes, exps, coefs, ccoef):
+    """Rows of :data:`OBSERVABLES` at every mesh point: the material force (eq:vecF), its
+    square and F.S = F J (eq:H1pH2p), the intrinsic torques, F and kappa.S."""
+    m = y.shape[1]
+    out = np.empty((len(OBSERVABLES), m))
+    work = _workspace()
+    S, Fvec = work[0], work[13]
+    core = np.empty(N_CORE)
+    f = np.empty(N_CORE)
+    J = np.zeros((N_CORE, N_INPUT))
+    for col in range(m):
+        _gather_core(y, col, codes, core)
+        energy, T, W = _core_point(core, nu, exps, coefs, ccoef, False, work, f, J)
+        out[0, col], out[1, col], out[2, col] = Fvec[0], Fvec[1], Fvec[2]
+        out[3, col] = Fvec[0] ** 2 + Fvec[1] ** 2 + Fvec[2] ** 2
+        out[4, col] = Fvec[0] * S[0] + Fvec[1] * S[1] + Fvec[2] * S[2]
+        out[5, col], out[6, col], out[7, col] = S[0], S[1], S[2]
+        out[8, col] = energy
+        out[9, col] = core[0] * S[0] + core[1] * S[1] + core[2] * S[2]
+    return out
+
+
+@njit(cache=True)
+def equilibrium_residuals(y, dyds, nu, codes, exps, coefs, ccoef):
+    """Residuals of the equilibrium equations for a state y(s) with derivative dyds (per unit s).
+
+    Rows: E_1, E_2 (eq:EL12), S_3' - kappa_2 S_1 + kappa_1 S_2 (eq:sym12), and
+    S_1' - y[dS1], S_2' - y[dS2] (consistency of the S_I' states), with
+    S_i' = G_ij kappa_j'.  All vanish on a solution.
+    """
+    m = y.shape[1]
+    out = np.zeros((5, m))
+    work = _workspace()
+    S, G = work[0], work[1]
+    core = np.empty(N_CORE)
+    dcore = np.empty(N_CORE)
+    f = np.empty(N_CORE)
+    J = np.zeros((N_CORE, N_INPUT))
+    for col in range(m):
+        _gather_core(y, col, codes, core)
+        _gather_core(dyds, col, codes, dcore)
+        energy, T, W = _core_point(core, nu, exps, coefs, ccoef, False, work, f, J)
+        dS3 = G[2, 0] * dcore[0] + G[2, 1] * dcore[1] + G[2, 2] * dcore[2]
+        dS1 = G[0, 0] * dcore[0] + G[0, 1] * dcore[1] + G[0, 2] * dcore[2]
+        dS2 = G[1, 0] * dcore[0] + G[1, 1] * dcore[1] + G[1, 2] * dcore[2]
+        out[0, col] = -(dcore[4] - f[4])
+        out[1, col] = dcore[3] - f[3]
+        out[2, col] = dS3 - T
+        out[3, col] = dS1 - core[3]
+        out[4, col] = dS2 - core[4]
+    return out

@@ -1,0 +1,97 @@
+"""Which unknowns the first-order system carries, and in which rows.
+
+The core of every formulation is the material-frame equilibrium (``eq:EL12`` with
+``eq:sym12``) written for
+
+    y_core = (kappa_1, kappa_2, kappa_3, S_1', S_2'),
+
+i.e. second order in S_1, S_2 (through S_I' as states) and first order in kappa_3
+through the torque constraint S_3' = kappa_2 S_1 - kappa_1 S_2.  The intrinsic tension
+nu (``eq:lambda33``) and the rod length L are the system's parameters.  Optional
+states reconstruct the centerline:
+
+* ``cylindrical``: phi, z about the force axis (``eq:phipzp``; rho is algebraic, ``eq:rhocyl``);
+* ``frame``: a quaternion q of the material frame and the position Y (``def:Streqs``, Y' = e3);
+* ``planar``: motion in the plane normal to e2 (kappa_1 = kappa_3 = 0, S_1' = 0), with the
+  tangent angle psi and the position (x, z) -- the Euler elastica.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+#: Names of the core variables, in kernel order.
+CORE_NAMES = ("kappa1", "kappa2", "kappa3", "dS1", "dS2")
+#: Names of the system parameters, in kernel order (columns of df/dp).
+PARAMETER_NAMES = ("nu", "L")
+#: Core variables that a planar problem keeps.
+PLANAR_CORE = ("kappa2", "dS2")
+
+
+class LayoutError(ValueError):
+    """An impossible combination of formulation options."""
+
+
+@dataclass(frozen=True)
+class StateLayout:
+    """Row map of the first-order system; ``codes`` is what the kernels receive."""
+
+    cylindrical: bool = False
+    frame: bool = False
+    planar: bool = False
+
+    def __post_init__(self) -> None:
+        if self.planar and (self.cylindrical or self.frame):
+            raise LayoutError(
+                "a planar layout reconstructs with its own tangent angle and (x, z); "
+                "drop cylindrical/frame or drop planar"
+            )
+
+    @property
+    def names(self) -> tuple[str, ...]:
+        """State names, row by row."""
+        names = list(PLANAR_CORE if self.planar else CORE_NAMES)
+        if self.planar:
+            names += ["psi", "x", "z"]
+        if self.cylindrical:
+            names += ["phi", "z"]
+        if self.frame:
+            names += ["q0", "q1", "q2", "q3", "X", "Y", "Z"]
+        return tuple(names)
+
+    @property
+    def n(self) -> int:
+        """Number of states."""
+        return len(self.names)
+
+    def row(self, name: str) -> int:
+        """Row of state ``name`` (``z`` is the cylindrical or planar height)."""
+        try:
+            return self.names.index(name)
+        except ValueError:
+            raise KeyError(f"state {name!r} is not in layout {self.names}") from None
+
+    def rows(self, *names: str) -> list[int]:
+        """Rows of several states."""
+        return [self.row(n) for n in names]
+
+    @property
+    def codes(self) -> np.ndarray:
+        """int64 array: rows of the five core variables (-1: held at zero), then the first
+        row of the cylindrical, frame and planar blocks (-1: absent)."""
+        core = [self.names.index(n) if n in self.names else -1 for n in CORE_NAMES]
+        cyl = self.names.index("phi") if self.cylindrical else -1
+        frame = self.names.index("q0") if self.frame else -1
+        plane = self.names.index("psi") if self.planar else -1
+        return np.array(core + [cyl, frame, plane], dtype=np.int64)
+
+    def core(self, y: np.ndarray) -> np.ndarray:
+        """The five core variables from states y (n, ...) with absent ones as zeros."""
+        y = np.asarray(y)
+        out = np.zeros((5,) + y.shape[1:])
+        for i, name in enumerate(CORE_NAMES):
+            if name in self.names:
+                out[i] = y[self.names.index(name)]
+        return out

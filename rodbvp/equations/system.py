@@ -1,0 +1,98 @@
+"""The equilibrium equations of one energy model in one state layout.
+
+:class:`RodEquations` binds an :class:`~rodbvp.energy.models.EnergyModel` to a
+:class:`~rodbvp.equations.layout.StateLayout` and exposes the compiled kernels in
+the array shapes of ``scipy.integrate.solve_bvp``: states (n, m) over m mesh points,
+right-hand side (n, m), ``df_dy`` (n, n, m), ``df_dp`` (n, k, m).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from rodbvp.energy.models import EnergyModel
+from rodbvp.equations import kernels
+from rodbvp.equations.layout import PARAMETER_NAMES, StateLayout
+
+
+@dataclass(frozen=True)
+class RodEquations:
+    """Compiled material-frame equations (``eq:EL12`` + ``eq:sym12``) of ``energy``.
+
+    The independent variable is t = s / length, so every derivative carries a factor
+    ``length``; with ``length = 1`` the system is written in arclength s directly.
+    """
+
+    energy: EnergyModel
+    layout: StateLayout = field(default_factory=StateLayout)
+
+    def __post_init__(self) -> None:
+        exps, coefs, ccoef = self.energy.kernel_data()
+        object.__setattr__(self, "_kernel_args", (self.layout.codes, exps, coefs, ccoef))
+
+    @property
+    def parameter_names(self) -> tuple[str, ...]:
+        """Columns of :meth:`jacobian`'s parameter block."""
+        return PARAMETER_NAMES
+
+    def rhs(self, y: np.ndarray, nu: float, length: float = 1.0) -> np.ndarray:
+        """dy/dt at states y of shape (n, m)."""
+        y = np.ascontiguousarray(y, dtype=np.float64)
+        return kernels.evaluate_system(y, float(nu), float(length), *self._kernel_args, False)[0]
+
+    def rhs_and_jacobian(self, y: np.ndarray, nu: float, length: float = 1.0):
+        """(dy/dt, df/dy (n, n, m), df/d(nu, L) (n, 2, m)) in one compiled pass."""
+        y = np.ascontiguousarray(y, dtype=np.float64)
+        return kernels.evaluate_system(y, float(nu), float(length), *self._kernel_args, True)
+
+    def jacobian(self, y: np.ndarray, nu: float, length: float = 1.0):
+        """(df/dy (n, n, m), df/d(nu, L) (n, 2, m))."""
+        _, jac_y, jac_p = self.rhs_and_jacobian(y, nu, length)
+        return jac_y, jac_p
+
+    # -- observables -------------------------------------------------------------
+    def observables(self, y: np.ndarray, nu: float) -> dict[str, np.ndarray]:
+        """Material force, F^2, F.S, torques, energy density and kappa.S at every point."""
+        y = np.ascontiguousarray(np.atleast_2d(y).reshape(self.layout.n, -1), dtype=np.float64)
+        codes, exps, coefs, ccoef = self._kernel_args
+        table = kernels.observables(y, float(nu), codes, exps, coefs, ccoef)
+        out = dict(zip(kernels.OBSERVABLES, table))
+        out["hamiltonian"] = -out["energy_density"]
+        return out
+
+    def force_material(self, y: np.ndarray, nu: float) -> np.ndarray:
+        """(F_1, F_2, F_3) of ``eq:vecF``, shape (3, m)."""
+        obs = self.observables(y, nu)
+        return np.array([obs["F1"], obs["F2"], obs["F3"]])
+
+    def force_magnitude(self, y: np.ndarray, nu: float) -> np.ndarray:
+        """|F| (a first integral, ``eq:H1pH2p``)."""
+        return np.sqrt(self.observables(y, nu)["F_squared"])
+
+    def axial_torque(self, y: np.ndarray, nu: float) -> np.ndarray:
+        """J = S . F / |F| (a first integral: F J = M . F = S . F)."""
+        obs = self.observables(y, nu)
+        return obs["F_dot_S"] / np.sqrt(obs["F_squared"])
+
+    def intrinsic_torque(self, y: np.ndarray, nu: float) -> np.ndarray:
+        """(S_1, S_2, S_3), shape (3, m)."""
+        obs = self.observables(y, nu)
+        return np.array([obs["S1"], obs["S2"], obs["S3"]])
+
+    def cylindrical_radius(self, y: np.ndarray, nu: float) -> np.ndarray:
+        """rho = sqrt(S^2 - J^2) / |F| about the force axis (``eq:rhocyl``)."""
+        obs = self.observables(y, nu)
+        S2 = obs["S1"] ** 2 + obs["S2"] ** 2 + obs["S3"] ** 2
+        J2 = obs["F_dot_S"] ** 2 / obs["F_squared"]
+        return np.sqrt(np.maximum(S2 - J2, 0.0) / obs["F_squared"])
+
+    def residuals(self, y: np.ndarray, dyds: np.ndarray, nu: float) -> dict[str, np.ndarray]:
+        """E_1, E_2, the torque constraint and the S_I' consistency for y(s), y'(s)."""
+        codes, exps, coefs, ccoef = self._kernel_args
+        table = kernels.equilibrium_residuals(
+            np.ascontiguousarray(y, dtype=np.float64),
+            np.ascontiguousarray(dyds, dtype=np.float64), float(nu), codes, exps, coefs, ccoef,
+        )
+        return dict(zip(("E1", "E2", "torque_constraint", "dS1", "dS2"), table))
