@@ -1,0 +1,207 @@
+"""Compiled equilibrium equations: helices solve them, Jacobians are exact, first integrals
+are conserved, and the two reconstructions agree."""
+
+import numpy as np
+import pytest
+from scipy.integrate import solve_ivp
+
+from rodbvp.energy.models import (
+    anisotropic_cubic,
+    anisotropic_kirchhoff,
+    anisotropic_quartic,
+    bend_twist_coupling,
+    isotropic_kirchhoff,
+)
+from rodbvp.equations.layout import LayoutError, StateLayout
+from rodbvp.equations.system import RodEquations
+from rodbvp.exact.helix import Helix, matrix_from_quaternion
+
+MODELS = {
+    "isotropic": isotropic_kirchhoff(chi3=0.7),
+    "isotropic_c0": isotropic_kirchhoff(chi3=0.9, c0=0.6, c3=-0.3),
+    "anisotropic": anisotropic_kirchhoff(chi2=1.4, chi3=0.8, c1=0.2, c2=-0.1, c3=0.3),
+    "coupled": anisotropic_kirchhoff(chi2=1.2, chi3=0.9) + bend_twist_coupling(0.2, -0.15),
+    "anharmonic": anisotropic_kirchhoff(chi2=1.1, chi3=0.7)
+    + anisotropic_cubic(0.1, -0.2, 0.05, 0.1, 0.03) + anisotropic_quartic(0.05, 0.02, 0.1, 0.07, 0.01),
+}
+LAYOUTS = {
+    "core": StateLayout(),
+    "cylindrical": StateLayout(cylindrical=True),
+    "frame": StateLayout(frame=True),
+    "both": StateLayout(cylindrical=True, frame=True),
+    "planar": StateLayout(planar=True),
+}
+FD_STEP = 1e-6
+JAC_RTOL = 1e-6
+#: Tolerance of the tight reference integrator and of the conservation checks.
+IVP_TOL = 1e-12
+CONSERVATION_TOL = 1e-9
+
+
+def _random_helix(rng) -> Helix:
+    return Helix(alpha=rng.uniform(0.0, np.pi / 2), radius=rng.uniform(0.3, 3.0),
+                 chi3=rng.uniform(0.3, 1.5), s3=rng.normal(scale=2.0), c3=rng.normal(scale=0.5),
+                 s0=rng.normal())
+
+
+def test_helix_solves_the_compiled_equations(rng):
+    """Residual of eq:EL12 and eq:sym12 on exact helices <= 1e-12 of the curvature scale."""
+    for _ in range(50):
+        helix = _random_helix(rng)
+        s = np.linspace(-helix.default_length / 2, helix.default_length / 2, 401)
+        equations = RodEquations(helix.energy_model())
+        res = equations.residuals(helix.state(s), helix.state_derivative(s), helix.tension)
+        scale = max(helix.curvature, abs(helix.kappa3), abs(helix.q), 1 / helix.radius) ** 3
+        worst = max(np.abs(r).max() for r in res.values())
+        assert worst <= 1e-12 * scale, (helix, worst / scale)
+
+
+def test_helix_residual_detects_a_wrong_tension(rng):
+    helix = Helix(alpha=0.8, radius=1.0, chi3=0.7, s3=1.1)
+    s = np.linspace(-3, 3, 101)
+    equations = RodEquations(helix.energy_model())
+    res = equations.residuals(helix.state(s), helix.state_derivative(s), helix.tension + 1e-3)
+    assert np.abs(res["E1"]).max() > 1e-4
+
+
+def _regular_states(rng, equations, nu, m=9):
+    """Random states away from the reconstruction's singular set (|F| = 0, S^2 = J^2)
+    and from kappa = 0 (where the c0 term is not differentiable)."""
+    columns = []
+    while len(columns) < m:
+        y = rng.normal(scale=0.6, size=(equations.layout.n, 1))
+        if "kappa1" in equations.layout.names:
+            y[:2] += np.sign(y[:2]) * 0.3
+        obs = equations.observables(y, nu)
+        S2 = obs["S1"] ** 2 + obs["S2"] ** 2 + obs["S3"] ** 2
+        if obs["F_squared"][0] > 0.1 and (S2 - obs["F_dot_S"] ** 2 / obs["F_squared"])[0] > 0.1 * S2[0]:
+            columns.append(y[:, 0])
+    return np.array(columns).T
+
+
+@pytest.mark.parametrize("layout", LAYOUTS)
+@pytest.mark.parametrize("model", MODELS)
+def test_jacobians_match_central_differences(model, layout, rng):
+    equations = RodEquations(MODELS[model], LAYOUTS[layout])
+    n = equations.layout.n
+    nu, length = rng.normal(), rng.uniform(0.5, 3.0)
+    y = _regular_states(rng, equations, nu)
+    f, jac_y, jac_p = equations.rhs_and_jacobian(y, nu, length)
+    np.testing.assert_array_equal(f, equations.rhs(y, nu, length))
+    scale = np.abs(jac_y).max()
+    for j in range(n):
+        step = np.zeros((n, 1))
+        step[j] = FD_STEP
+        fd = (equations.rhs(y + step, nu, length) - equations.rhs(y - step, nu, length)) / (2 * FD_STEP)
+        np.testing.assert_allclose(jac_y[:, j], fd, rtol=JAC_RTOL, atol=JAC_RTOL * scale)
+    for k, (dnu, dlen) in enumerate(((FD_STEP, 0.0), (0.0, FD_STEP))):
+        fd = (equations.rhs(y, nu + dnu, length + dlen) - equations.rhs(y, nu - dnu, length - dlen)) / (2 * FD_STEP)
+        np.testing.assert_allclose(jac_p[:, k], fd, rtol=JAC_RTOL, atol=JAC_RTOL * np.abs(jac_p).max())
+
+
+def _random_trajectory(rng, model, layout, span=3.0, points=4001):
+    """Integrate the system as an IVP from random data with a tight DOP853."""
+    equations = RodEquations(model, layout)
+    y0 = np.zeros(layout.n)
+    y0[:5] = rng.normal(scale=0.7, size=5)
+    if layout.frame:
+        q = rng.normal(size=4)
+        y0[layout.rows("q0", "q1", "q2", "q3")] = q / np.linalg.norm(q)
+    nu = rng.normal()
+    s = np.linspace(0.0, span, points)
+    sol = solve_ivp(lambda _, y: equations.rhs(y[:, None], nu)[:, 0], (0.0, span), y0,
+                    method="DOP853", rtol=IVP_TOL, atol=IVP_TOL, t_eval=s)
+    assert sol.success
+    return equations, sol.y, s, nu
+
+
+@pytest.mark.parametrize("model", ["anisotropic", "coupled", "anharmonic"])
+def test_first_integrals_are_conserved(model, rng):
+    """F^2, F.S (eq:H1pH2p), the spatial force vector and nu stay constant along solutions."""
+    layout = StateLayout(frame=True)
+    equations, y, s, nu = _random_trajectory(rng, MODELS[model], layout)
+    obs = equations.observables(y, nu)
+    for key in ("F_squared", "F_dot_S"):
+        drift = np.abs(obs[key] - obs[key][0]).max()
+        assert drift <= CONSERVATION_TOL * max(1.0, abs(obs[key][0])), (key, drift)
+    frame = matrix_from_quaternion(y[layout.rows("q0", "q1", "q2", "q3")])
+    F_material = equations.force_material(y, nu)
+    F_space = np.einsum("ijm,jm->im", frame, F_material)
+    assert np.abs(F_space - F_space[:, :1]).max() <= CONSERVATION_TOL * np.linalg.norm(F_space[:, 0])
+    # nu is a parameter of the system; recover it from the conserved spatial force:
+    # F_3 = F . e3 = -(kappa.S - F + ... - nu)  =>  nu = kappa.S - F + F . e3
+    e3 = frame[:, 2]
+    nu_recovered = obs["kappa_dot_S"] - obs["energy_density"] + np.einsum("im,i->m", e3, F_space[:, 0])
+    assert np.abs(nu_recovered - nu).max() <= CONSERVATION_TOL * max(1.0, abs(nu))
+    # total torque M = Y x F + S is conserved too (def:MvecMF)
+    Y = y[layout.rows("X", "Y", "Z")]
+    S_space = np.einsum("ijm,jm->im", frame, equations.intrinsic_torque(y, nu))
+    M = np.cross(Y.T, F_space[:, 0]).T + S_space
+    assert np.abs(M - M[:, :1]).max() <= CONSERVATION_TOL * max(1.0, np.abs(M).max())
+
+
+def test_tangential_identity(rng):
+    """eq:Fpdote1: the tangential projection of F' vanishes: F_3' = kappa_2 F_1 - kappa_1 F_2."""
+    layout = StateLayout()
+    equations, y, s, nu = _random_trajectory(rng, MODELS["coupled"], layout, span=2.0, points=4001)
+    F = equations.force_material(y, nu)
+    h = s[1] - s[0]
+    # fourth-order central difference of F_3 on the interior
+    dF3 = (F[2, :-4] - 8 * F[2, 1:-3] + 8 * F[2, 3:-1] - F[2, 4:]) / (12 * h)
+    k1, k2 = y[0, 2:-2], y[1, 2:-2]
+    expected = k2 * F[0, 2:-2] - k1 * F[1, 2:-2]
+    assert np.abs(dF3 - expected).max() <= 1e-7 * max(1.0, np.abs(expected).max())
+
+
+def test_frame_stays_orthonormal_and_matches_cylindrical(rng):
+    layout = StateLayout(cylindrical=True, frame=True)
+    equations, y, s, nu = _random_trajectory(rng, MODELS["anisotropic"], layout)
+    quat = y[layout.rows("q0", "q1", "q2", "q3")]
+    R = matrix_from_quaternion(quat)
+    gram = np.einsum("kim,kjm->ijm", R, R)
+    assert np.abs(gram - np.eye(3)[:, :, None]).max() <= 1e-10
+    # spatial force and torque; the force axis passes through c = F x M / |F|^2
+    F_space = np.einsum("ijm,jm->im", R, equations.force_material(y, nu))[:, 0]
+    S_space = np.einsum("ijm,jm->im", R, equations.intrinsic_torque(y, nu))
+    Y = y[layout.rows("X", "Y", "Z")]
+    M = np.cross(Y[:, 0], F_space) + S_space[:, 0]
+    axis = F_space / np.linalg.norm(F_space)
+    centre = np.cross(F_space, M) / F_space.dot(F_space)
+    rel = Y - centre[:, None]
+    height = axis @ rel
+    radial = rel - np.outer(axis, height)
+    rho_frame = np.linalg.norm(radial, axis=0)
+    np.testing.assert_allclose(rho_frame, equations.cylindrical_radius(y, nu), rtol=1e-9, atol=1e-10)
+    z = y[layout.row("z")]
+    np.testing.assert_allclose(height - height[0], z - z[0], atol=1e-9)
+    # azimuth about the axis, unwrapped, against the integrated phi
+    ref = radial[:, 0] / rho_frame[0]
+    other = np.cross(axis, ref)
+    angle = np.unwrap(np.arctan2(other @ radial, ref @ radial))
+    phi = y[layout.row("phi")]
+    np.testing.assert_allclose(angle - angle[0], phi - phi[0], atol=1e-8)
+
+
+def test_helix_reconstructs_radius_and_pitch(rng):
+    for _ in range(5):
+        helix = Helix(alpha=rng.uniform(0.2, 1.4), radius=rng.uniform(0.5, 2.0),
+                      chi3=rng.uniform(0.5, 1.2), s3=rng.normal())
+        layout = StateLayout(cylindrical=True, frame=True)
+        equations = RodEquations(helix.energy_model(), layout)
+        L = helix.default_length
+        s = np.linspace(-L / 2, L / 2, 200)
+        y0 = helix.state(s[:1], layout)[:, 0]
+        sol = solve_ivp(lambda _, y: equations.rhs(y[:, None], helix.tension)[:, 0], (s[0], s[-1]),
+                        y0, method="DOP853", rtol=IVP_TOL, atol=IVP_TOL, t_eval=s)
+        Y = sol.y[layout.rows("X", "Y", "Z")]
+        np.testing.assert_allclose(np.hypot(Y[0], Y[1]), helix.radius, rtol=1e-9)
+        e3 = matrix_from_quaternion(sol.y[layout.rows("q0", "q1", "q2", "q3")])[:, 2]
+        np.testing.assert_allclose(e3[2], np.cos(helix.alpha), atol=1e-9)
+        np.testing.assert_allclose(sol.y, helix.state(s, layout), atol=1e-8)
+        np.testing.assert_allclose(equations.cylindrical_radius(sol.y, helix.tension), helix.radius,
+                                   rtol=1e-9)
+
+
+def test_planar_layout_refuses_3d_reconstruction():
+    with pytest.raises(LayoutError, match="planar"):
+        StateLayout(planar=True, frame=True)
