@@ -1,0 +1,100 @@
+"""The linearised boundary-value problem about a solution.
+
+Along a solution y(t) the variational equations X' = A(t) X + B(t), with
+A = df/dy and B = df/dp (unknown parameters), are integrated from t = -1/2 with
+X(-1/2) = [I | 0] by a compiled classical Runge-Kutta scheme on a fixed uniform grid
+(fixed so that the result is a smooth function of the problem's parameters, which
+root finding on it needs).  The shooting (bordered) matrix
+
+    M = [ B_a + B_b Phi(1/2) ,  B_b Psi(1/2) + B_p ]
+
+(B_a, B_b, B_p the Jacobians of the end conditions) maps perturbations of the initial
+state and of the unknown parameters to the change of the end conditions: it is
+singular exactly where the linearised BVP has a nontrivial solution -- at folds and
+branch points.  Its singular values and null vectors drive the detection of critical
+twists, the test functions of continuation and branch switching.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from numba import njit
+
+from rodbvp.bvp.problem import T_END, T_START
+from rodbvp.bvp.solve import Solution
+
+#: Runge-Kutta steps of the variational integration (error ~ (L h |A|)^4 per unit t).
+DEFAULT_STEPS = 4000
+
+
+@njit(cache=True)
+def _rk4_linear(A, B, h):
+    """Integrate X' = A X + B on a uniform grid; A (n, n, 2N+1), B (n, k, 2N+1) sampled at
+    nodes and midpoints.  Returns X(end) of shape (n, n + k), X(0) = [I | 0]."""
+    n = A.shape[0]
+    k = B.shape[1]
+    steps = (A.shape[2] - 1) // 2
+    X = np.zeros((n, n + k))
+    for i in range(n):
+        X[i, i] = 1.0
+    Bx = np.zeros((n, n + k))
+    for step in range(steps):
+        a0, am, a1 = A[:, :, 2 * step], A[:, :, 2 * step + 1], A[:, :, 2 * step + 2]
+        Bx[:, n:] = B[:, :, 2 * step]
+        k1 = a0 @ X + Bx
+        Bx[:, n:] = B[:, :, 2 * step + 1]
+        k2 = am @ (X + 0.5 * h * k1) + Bx
+        k3 = am @ (X + 0.5 * h * k2) + Bx
+        Bx[:, n:] = B[:, :, 2 * step + 2]
+        k4 = a1 @ (X + h * k3) + Bx
+        X = X + (h / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4)
+    return X
+
+
+@dataclass(frozen=True)
+class Linearization:
+    """The shooting matrix of the linearised BVP and its SVD."""
+
+    matrix: np.ndarray
+    singular_values: np.ndarray
+    right_vectors: np.ndarray  # rows: right singular vectors, smallest last
+    n_states: int
+
+    @property
+    def smallest(self) -> float:
+        return float(self.singular_values[-1])
+
+    def null_vectors(self, count: int = 1) -> np.ndarray:
+        """The ``count`` right singular vectors of the smallest singular values (columns):
+        perturbations (delta y(-1/2), delta p) of the nearest-to-singular directions."""
+        return self.right_vectors[-count:][::-1].T
+
+    @property
+    def determinant_sign(self) -> float:
+        """Sign of det M (for square M): changes at simple zeros of the smallest singular value."""
+        sign, _ = np.linalg.slogdet(self.matrix)
+        return float(sign)
+
+    @property
+    def signed_smallest(self) -> float:
+        """sign(det M) x sigma_min: a test function that changes sign at simple singular points."""
+        return self.determinant_sign * self.smallest
+
+
+def linearize(solution: Solution, steps: int = DEFAULT_STEPS) -> Linearization:
+    """Shooting matrix of the linearised BVP about ``solution``."""
+    problem = solution.problem
+    t = np.linspace(T_START, T_END, 2 * steps + 1)
+    y = solution(t)
+    jac_y, jac_p = problem.fun_jac(t, y, solution.p)
+    h = (T_END - T_START) / steps
+    X = _rk4_linear(np.ascontiguousarray(jac_y), np.ascontiguousarray(jac_p), h)
+    n = problem.equations.layout.n
+    full = problem.full_parameters(solution.p)
+    _, ja, jb, jp = problem.evaluate_bc(y[:, 0], y[:, -1], full)
+    bp = jp[:, problem.unknown_index]
+    matrix = np.hstack([ja + jb @ X[:, :n], jb @ X[:, n:] + bp])
+    _, sigma, vt = np.linalg.svd(matrix)
+    return Linearization(matrix, sigma, vt, n)

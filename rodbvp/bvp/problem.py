@@ -1,0 +1,170 @@
+"""A boundary-value problem: equations, end conditions, held and unknown parameters.
+
+The independent variable is t = s / L on [-1/2, 1/2].  The full parameter vector is
+(nu, L, then every further named parameter in insertion order); ``unknowns`` are the
+ones solve_bvp solves for (nu by default), the rest are held.  A problem refuses to
+build unless #states + #unknowns = #conditions.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Mapping, Sequence
+
+import numpy as np
+
+from rodbvp.bc import kernels as K
+from rodbvp.bc.conditions import END_INDEX, Condition
+from rodbvp.equations.layout import PARAMETER_NAMES
+from rodbvp.equations.system import RodEquations
+
+#: The independent variable's interval.
+T_START, T_END = -0.5, 0.5
+
+
+class ProblemDefinitionError(ValueError):
+    """A problem with the wrong number of conditions, unknown names or missing values."""
+
+
+@dataclass(frozen=True)
+class BoundaryValueProblem:
+    """Equations + conditions + parameters, with solve_bvp's callbacks."""
+
+    equations: RodEquations
+    conditions: Sequence[Condition]
+    parameters: Mapping[str, float]
+    unknowns: tuple[str, ...] = ("nu",)
+    name: str = "problem"
+    #: Free-text notes on the gauges this problem fixes (for the user and the docs).
+    gauges: tuple[str, ...] = field(default=())
+
+    def __post_init__(self) -> None:
+        names = self.parameter_names
+        for required in PARAMETER_NAMES:
+            if required not in self.parameters:
+                raise ProblemDefinitionError(f"{self.name}: parameter {required!r} needs a value (or a guess)")
+        for unknown in self.unknowns:
+            if unknown not in names:
+                raise ProblemDefinitionError(f"{self.name}: unknown {unknown!r} is not a parameter of {names}")
+        n, k, c = self.equations.layout.n, len(self.unknowns), len(self.conditions)
+        if n + k != c:
+            labels = ", ".join(cond.label for cond in self.conditions)
+            raise ProblemDefinitionError(
+                f"{self.name}: {n} states + {k} unknown parameters {self.unknowns} need {n + k} "
+                f"conditions, but {c} are given ({labels}). Add or remove conditions, or change "
+                "which parameters are unknown."
+            )
+        object.__setattr__(self, "_table", self._build_table())
+
+    # -- parameters ----------------------------------------------------------------
+    @property
+    def parameter_names(self) -> tuple[str, ...]:
+        """Names of the full parameter vector, in kernel order."""
+        extra = tuple(k for k in self.parameters if k not in PARAMETER_NAMES)
+        return PARAMETER_NAMES + extra
+
+    @property
+    def unknown_index(self) -> np.ndarray:
+        """Positions of the unknowns in the full parameter vector."""
+        names = self.parameter_names
+        return np.array([names.index(u) for u in self.unknowns], dtype=np.int64)
+
+    def full_parameters(self, p_unknown: np.ndarray | None = None) -> np.ndarray:
+        """The full parameter vector, with the unknowns replaced by ``p_unknown``."""
+        full = np.array([float(self.parameters[k]) for k in self.parameter_names])
+        if p_unknown is not None:
+            full[self.unknown_index] = p_unknown
+        return full
+
+    def with_parameters(self, **values: float) -> "BoundaryValueProblem":
+        """The same problem with some parameter values (held values or guesses) changed."""
+        unknown = set(values) - set(self.parameter_names)
+        if unknown:
+            raise ProblemDefinitionError(f"{self.name}: no parameters {sorted(unknown)}")
+        return BoundaryValueProblem(self.equations, self.conditions, {**self.parameters, **values},
+                                    self.unknowns, self.name, self.gauges)
+
+    def with_unknowns(self, unknowns: Sequence[str], conditions: Sequence[Condition] | None = None
+                      ) -> "BoundaryValueProblem":
+        """The same problem with other unknowns (and, optionally, more or fewer conditions)."""
+        return BoundaryValueProblem(self.equations, self.conditions if conditions is None else conditions,
+                                    self.parameters, tuple(unknowns), self.name, self.gauges)
+
+    # -- the compiled condition table --------------------------------------------
+    def _build_table(self):
+        layout = self.equations.layout
+        names = self.parameter_names
+        m = len(self.conditions)
+        kinds = np.empty(m, dtype=np.int64)
+        ends = np.empty(m, dtype=np.int64)
+        index = np.empty(m, dtype=np.int64)
+        target_param = np.full(m, -1, dtype=np.int64)
+        target_value = np.zeros(m)
+        extra = np.zeros((m, 4))
+        for r, cond in enumerate(self.conditions):
+            kinds[r] = cond.kind
+            ends[r] = END_INDEX[cond.end]
+            if cond.kind in (K.VALUE, K.DIFFERENCE):
+                index[r] = layout.row(cond.component)
+            elif cond.kind == K.PARAMETER:
+                if cond.component not in names:
+                    raise ProblemDefinitionError(f"{self.name}: condition {cond.label}: no parameter {cond.component!r}")
+                index[r] = names.index(cond.component)
+            else:
+                index[r] = int(cond.component)
+            if cond.kind in (K.QUATERNION_NORM, K.ORIENTATION, K.ROTATION_Z, K.SPATIAL_FORCE,
+                             K.SPATIAL_TORQUE) and not layout.frame:
+                raise ProblemDefinitionError(f"{self.name}: condition {cond.label} needs a layout with frame=True")
+            if cond.kind == K.PLANAR_FORCE and not layout.planar:
+                raise ProblemDefinitionError(f"{self.name}: condition {cond.label} needs a planar layout")
+            if isinstance(cond.target, str):
+                if cond.target not in names:
+                    raise ProblemDefinitionError(
+                        f"{self.name}: condition {cond.label} targets parameter {cond.target!r}, "
+                        f"which is not among {names}; add it to the parameters"
+                    )
+                target_param[r] = names.index(cond.target)
+            else:
+                target_value[r] = float(cond.target)
+            extra[r] = cond.extra
+        return kinds, ends, index, target_param, target_value, extra
+
+    # -- solve_bvp callbacks --------------------------------------------------------
+    def _kernel_args(self):
+        return self.equations._kernel_args
+
+    def fun(self, t: np.ndarray, y: np.ndarray, p: np.ndarray) -> np.ndarray:
+        full = self.full_parameters(p)
+        return self.equations.rhs(y, full[0], full[1])
+
+    def fun_jac(self, t: np.ndarray, y: np.ndarray, p: np.ndarray):
+        full = self.full_parameters(p)
+        jac_y, jac_nl = self.equations.jacobian(y, full[0], full[1])
+        jac_p = np.zeros((y.shape[0], len(self.unknowns), y.shape[1]))
+        for col, idx in enumerate(self.unknown_index):
+            if idx < len(PARAMETER_NAMES):
+                jac_p[:, col] = jac_nl[:, idx]
+        return jac_y, jac_p
+
+    def evaluate_bc(self, ya: np.ndarray, yb: np.ndarray, full: np.ndarray):
+        """Residuals and (d/dya, d/dyb, d/dp_full) at the ends."""
+        return K.evaluate_conditions(
+            np.ascontiguousarray(ya, dtype=np.float64), np.ascontiguousarray(yb, dtype=np.float64),
+            np.ascontiguousarray(full, dtype=np.float64), *self._kernel_args(), *self._table,
+        )
+
+    def bc(self, ya: np.ndarray, yb: np.ndarray, p: np.ndarray) -> np.ndarray:
+        return self.evaluate_bc(ya, yb, self.full_parameters(p))[0]
+
+    def bc_jac(self, ya: np.ndarray, yb: np.ndarray, p: np.ndarray):
+        _, ja, jb, jp = self.evaluate_bc(ya, yb, self.full_parameters(p))
+        return ja, jb, jp[:, self.unknown_index]
+
+    def describe(self) -> str:
+        """Human-readable summary: states, unknowns, conditions, gauges."""
+        lines = [f"{self.name}: states {self.equations.layout.names}",
+                 f"  unknowns {self.unknowns}; held " +
+                 ", ".join(f"{k}={v:.6g}" for k, v in self.parameters.items() if k not in self.unknowns),
+                 "  conditions: " + ", ".join(c.label for c in self.conditions)]
+        lines += [f"  gauge: {g}" for g in self.gauges]
+        return "\n".join(lines)

@@ -1,0 +1,201 @@
+"""A checked wrapper around ``scipy.integrate.solve_bvp``.
+
+:func:`solve` passes the analytic ``fun_jac`` and ``bc_jac``, warm-starts from a
+previous :class:`Solution` (mesh, values, parameters) or from explicit arrays, and
+checks the result instead of trusting it: the ODE residual on a fine grid, the drift
+of the first integrals F^2 and F.S along s, the quaternion norm (|e3| = 1), and the
+end conditions.  A result that fails a check is reported as not converged, with the
+check that failed and what to try.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+from scipy.integrate import simpson, solve_bvp
+from scipy.interpolate import CubicHermiteSpline
+
+from rodbvp.bvp.problem import T_END, T_START, BoundaryValueProblem
+
+#: Default collocation tolerance handed to solve_bvp (its relative residual).
+DEFAULT_TOL = 1e-9
+#: Default limit on mesh nodes.
+DEFAULT_MAX_NODES = 20000
+#: Points of the fine grid on which solutions are checked and integrated.
+CHECK_POINTS = 2001
+#: A check passes when its measure is below CHECK_FACTOR x tol: solve_bvp controls an
+#: RMS residual per interval, the checks look at maxima on a finer grid.
+CHECK_FACTOR = 1e3
+
+
+class ConvergenceError(RuntimeError):
+    """solve_bvp failed, or its result failed a check; the message says which and what to try."""
+
+    def __init__(self, message: str, solution: "Solution | None" = None) -> None:
+        super().__init__(message)
+        self.solution = solution
+
+
+@dataclass
+class Solution:
+    """A (checked) solution: mesh t in [-1/2, 1/2], states, parameters and diagnostics."""
+
+    problem: BoundaryValueProblem
+    t: np.ndarray
+    y: np.ndarray
+    p: np.ndarray
+    status: int = 0
+    message: str = "exact"
+    niter: int = 0
+    diagnostics: dict = field(default_factory=dict)
+    converged: bool = True
+    failure: str = ""
+
+    def __post_init__(self) -> None:
+        # cubic Hermite interpolant with the ODE's own slopes (solve_bvp's sol is the same)
+        dydt = self.problem.fun(self.t, self.y, self.p)
+        self._spline = CubicHermiteSpline(self.t, self.y, dydt, axis=1)
+
+    # -- evaluation ------------------------------------------------------------
+    def __call__(self, t: np.ndarray) -> np.ndarray:
+        """States at t in [-1/2, 1/2] (the solution as a callable)."""
+        return self._spline(np.asarray(t, dtype=float))
+
+    def at_arclength(self, s: np.ndarray) -> np.ndarray:
+        """States at arclength s in [-L/2, L/2]."""
+        return self(np.asarray(s, dtype=float) / self.length)
+
+    @property
+    def parameters(self) -> dict[str, float]:
+        """Every parameter (held and solved), by name."""
+        full = self.problem.full_parameters(self.p)
+        return dict(zip(self.problem.parameter_names, full))
+
+    @property
+    def nu(self) -> float:
+        return self.parameters["nu"]
+
+    @property
+    def length(self) -> float:
+        return self.parameters["L"]
+
+    def _observables(self, t: np.ndarray | None = None) -> dict[str, np.ndarray]:
+        t = np.linspace(T_START, T_END, CHECK_POINTS) if t is None else t
+        return self.problem.equations.observables(self(t), self.nu)
+
+    @property
+    def force(self) -> float:
+        """|F| / k (conserved; mean over the check grid)."""
+        return float(np.sqrt(self._observables()["F_squared"]).mean())
+
+    @property
+    def axial_torque(self) -> float:
+        """J = F.S / |F| (conserved)."""
+        obs = self._observables()
+        return float((obs["F_dot_S"] / np.sqrt(obs["F_squared"])).mean())
+
+    @property
+    def s3(self) -> float:
+        """Scaled axial intrinsic torque S_3 / k at the first end."""
+        return float(self._observables(np.array([T_START]))["S3"][0])
+
+    @property
+    def energy(self) -> float:
+        """Elastic energy int F ds (Simpson's rule on the check grid)."""
+        t = np.linspace(T_START, T_END, CHECK_POINTS)
+        return float(simpson(self._observables(t)["energy_density"], x=t) * self.length)
+
+    def loads(self) -> dict[str, float]:
+        """f = |F|, j = J, nu, energy, s3 and L: the columns of a branch table."""
+        return {"f": self.force, "j": self.axial_torque, "nu": self.nu, "energy": self.energy,
+                "s3": self.s3, "L": self.length}
+
+
+def check(solution: Solution, tol: float) -> dict[str, float]:
+    """Measures of a solution's quality on a fine grid (all should be ~tol or below)."""
+    problem = solution.problem
+    t = np.linspace(T_START, T_END, CHECK_POINTS)
+    mid = 0.5 * (t[1:] + t[:-1])
+    y = solution(mid)
+    dy = solution._spline(mid, 1)
+    f = problem.fun(mid, y, solution.p)
+    ode = np.abs(dy - f) / (1.0 + np.abs(f))
+    obs = problem.equations.observables(solution(t), solution.nu)
+    F2, FS = obs["F_squared"], obs["F_dot_S"]
+    full = problem.full_parameters(solution.p)
+    bc = problem.evaluate_bc(solution.y[:, 0], solution.y[:, -1], full)[0]
+    out = {
+        "ode_residual": float(ode.max()),
+        "force_squared_drift": float(np.abs(F2 - F2[0]).max() / max(1.0, np.abs(F2).max())),
+        "force_dot_torque_drift": float(np.abs(FS - FS[0]).max() / max(1.0, np.abs(FS).max())),
+        "bc_residual": float(np.abs(bc).max()) if bc.size else 0.0,
+    }
+    layout = problem.equations.layout
+    if layout.frame:
+        q = solution(t)[layout.rows("q0", "q1", "q2", "q3")]
+        out["tangent_norm_error"] = float(np.abs((q ** 2).sum(axis=0) - 1.0).max())
+    return out
+
+
+_ADVICE = {
+    "ode_residual": "tighten tol or raise max_nodes",
+    "force_squared_drift": "tighten tol (the first integral F^2 drifts: the mesh is too coarse)",
+    "force_dot_torque_drift": "tighten tol (the first integral F.S drifts)",
+    "bc_residual": "the end conditions are not met: give a better initial guess",
+    "tangent_norm_error": "the frame lost orthonormality: tighten tol or fix |q| = 1 at an end",
+}
+
+
+def _verdict(diagnostics: dict[str, float], tol: float) -> str:
+    failed = [k for k, v in diagnostics.items() if not np.isfinite(v) or v > CHECK_FACTOR * tol]
+    return "; ".join(f"{k} = {diagnostics[k]:.2e} > {CHECK_FACTOR * tol:.1e} ({_ADVICE[k]})" for k in failed)
+
+
+def solve(problem: BoundaryValueProblem, guess, tol: float = DEFAULT_TOL,
+          max_nodes: int = DEFAULT_MAX_NODES, raise_on_failure: bool = False,
+          verbose: int = 0) -> Solution:
+    """Solve ``problem`` from ``guess``: a :class:`Solution` (warm start) or (t, y, p).
+
+    Returns a :class:`Solution` whose ``converged`` says whether solve_bvp succeeded and
+    every check passed (``failure`` says why not); with ``raise_on_failure`` a failure
+    raises :class:`ConvergenceError` instead.  Nothing is printed unless ``verbose``.
+    """
+    if isinstance(guess, Solution):
+        t, y, p = guess.t, guess.y, guess.p
+    else:
+        t, y, p = guess
+    t = np.asarray(t, dtype=float)
+    y = np.asarray(y, dtype=float)
+    p = np.asarray(p, dtype=float)
+    if y.shape != (problem.equations.layout.n, t.size):
+        raise ValueError(f"guess has shape {y.shape}, the problem needs ({problem.equations.layout.n}, {t.size})")
+    result = solve_bvp(problem.fun, problem.bc, t, y, p if p.size else None, tol=tol,
+                       max_nodes=max_nodes, fun_jac=problem.fun_jac, bc_jac=problem.bc_jac,
+                       verbose=verbose)
+    p_out = result.p if result.p is not None else np.zeros(0)
+    solution = Solution(problem, result.x, result.y, p_out, result.status, result.message, result.niter)
+    solution.diagnostics = check(solution, tol)
+    failure = "" if result.success else f"solve_bvp: {result.message}"
+    verdict = _verdict(solution.diagnostics, tol)
+    if verdict:
+        failure = f"{failure}; {verdict}" if failure else verdict
+    if failure:
+        solution.converged = False
+        solution.failure = (f"{problem.name}: not converged: {failure}. Try a better guess (a nearby "
+                            "solution), a smaller continuation step, a looser tol or more nodes.")
+        if raise_on_failure:
+            raise ConvergenceError(solution.failure, solution)
+    return solution
+
+
+def solution_from_states(problem: BoundaryValueProblem, t: np.ndarray, y: np.ndarray,
+                         p: np.ndarray, tol: float = DEFAULT_TOL) -> Solution:
+    """Wrap known states (e.g. an exact helix) as a checked :class:`Solution`, unsolved."""
+    solution = Solution(problem, np.asarray(t, float), np.asarray(y, float), np.asarray(p, float))
+    solution.diagnostics = check(solution, tol)
+    verdict = _verdict(solution.diagnostics, tol)
+    if verdict:
+        solution.converged = False
+        solution.failure = f"{problem.name}: the given states are no solution: {verdict}"
+    return solution
