@@ -38,6 +38,8 @@ class Condition:
     target: Target = 0.0
     extra: tuple[float, float, float, float] = (1.0, 0.0, 0.0, 0.0)
     label: str = ""
+    #: The measure equals sign x target (e.g. F_z = -P for a compressive load P).
+    sign: float = 1.0
 
     def __post_init__(self) -> None:
         if self.end not in END_INDEX:
@@ -137,11 +139,17 @@ def spatial_torque(axis: int | str, end: str, target: Target) -> list[Condition]
     return [Condition(K.SPATIAL_TORQUE, end, a, target, label=f"S_{'xyz'[a]}({end})")]
 
 
-def planar_force(axis: str, target: Target, end: str = "start") -> list[Condition]:
-    """Force component (x or z) of a planar rod (planar layout)."""
+def planar_force(axis: str, target: Target, end: str = "start", sign: float = 1.0) -> list[Condition]:
+    """Force component (x or z) of a planar rod (planar layout): F_axis = sign x target."""
     if axis not in ("x", "z"):
         raise ValueError(f"planar force components are 'x' and 'z', got {axis!r}")
-    return [Condition(K.PLANAR_FORCE, end, AXES[axis], target, label=f"F_{axis}")]
+    return [Condition(K.PLANAR_FORCE, end, AXES[axis], target, label=f"F_{axis}", sign=sign)]
+
+
+def compressive_load(target: Target, end: str = "start") -> list[Condition]:
+    """A planar rod compressed along z by P = target: F_z = -P (F acts on the part at
+    smaller s, so compression is F . e3 < 0)."""
+    return planar_force("z", target, end, sign=-1.0)
 
 
 # -- mechanical supports of the frame-and-position formulation ----------------------

@@ -3,7 +3,7 @@
 A problem's conditions are rows of a table (built by :mod:`rodbvp.bc.conditions`):
 ``kinds[r]`` says what row r measures, ``ends[r]`` where (0: s = -L/2, 1: s = +L/2),
 ``index[r]`` which component, ``target_param[r]`` the parameter that holds the target
-(-1: the constant ``target_value[r]``), ``extra[r]`` a quaternion for orientation
+(-1: the constant ``target_value[r]``), ``target_sign[r]`` its sign, ``extra[r]`` a quaternion for orientation
 conditions.  One compiled call evaluates the residuals and their derivatives with
 respect to both end states and every system parameter, in solve_bvp's bc/bc_jac shapes.
 """
@@ -23,7 +23,7 @@ _NEEDS_LOADS = (TORQUE, FORCE_MATERIAL, FORCE_MAGNITUDE, AXIAL_TORQUE, RADIUS, R
                 SPATIAL_FORCE, SPATIAL_TORQUE, PLANAR_FORCE)
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _rotation_and_derivative(q, R, dR):
     """R(q) (columns e1, e2, e3) for a unit quaternion and dR/dq_k (3, 3, 4)."""
     w, x, y, z = q[0], q[1], q[2], q[3]
@@ -42,9 +42,9 @@ def _rotation_and_derivative(q, R, dR):
     dR[2, 2, 0], dR[2, 2, 1], dR[2, 2, 2], dR[2, 2, 3] = 2 * w, -2 * x, -2 * y, 2 * z
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def evaluate_conditions(ya, yb, p, codes, exps, coefs, ccoef,
-                        kinds, ends, index, target_param, target_value, extra):
+                        kinds, ends, index, target_param, target_value, target_sign, extra):
     """Residuals (k,), d/dya (k, n), d/dyb (k, n), d/dp (k, len(p)).
 
     ``p`` is the full parameter vector (nu, L, user parameters...).
@@ -197,12 +197,11 @@ def evaluate_conditions(ya, yb, p, codes, exps, coefs, ccoef,
                 if codes[c] >= 0:
                     jac[r, codes[c]] += grad[c]
             jp[r, 0] += grad[NU]
-        if not subtract_target:
-            pass
-        elif target_param[r] >= 0:
-            value -= p[target_param[r]]
-            jp[r, target_param[r]] -= 1.0
-        else:
-            value -= target_value[r]
+        if subtract_target:
+            if target_param[r] >= 0:
+                value -= target_sign[r] * p[target_param[r]]
+                jp[r, target_param[r]] -= target_sign[r]
+            else:
+                value -= target_sign[r] * target_value[r]
         res[r] = value
     return res, ja, jb, jp

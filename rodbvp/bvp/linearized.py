@@ -29,7 +29,7 @@ from rodbvp.bvp.solve import Solution
 DEFAULT_STEPS = 4000
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _rk4_linear(A, B, h):
     """Integrate X' = A X + B on a uniform grid; A (n, n, 2N+1), B (n, k, 2N+1) sampled at
     nodes and midpoints.  Returns X(end) of shape (n, n + k), X(0) = [I | 0]."""

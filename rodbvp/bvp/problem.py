@@ -100,6 +100,7 @@ class BoundaryValueProblem:
         index = np.empty(m, dtype=np.int64)
         target_param = np.full(m, -1, dtype=np.int64)
         target_value = np.zeros(m)
+        target_sign = np.ones(m)
         extra = np.zeros((m, 4))
         for r, cond in enumerate(self.conditions):
             kinds[r] = cond.kind
@@ -127,7 +128,8 @@ class BoundaryValueProblem:
             else:
                 target_value[r] = float(cond.target)
             extra[r] = cond.extra
-        return kinds, ends, index, target_param, target_value, extra
+            target_sign[r] = cond.sign
+        return kinds, ends, index, target_param, target_value, target_sign, extra
 
     # -- solve_bvp callbacks --------------------------------------------------------
     def _kernel_args(self):

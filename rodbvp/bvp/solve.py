@@ -55,6 +55,11 @@ class Solution:
     def __post_init__(self) -> None:
         # cubic Hermite interpolant with the ODE's own slopes (solve_bvp's sol is the same)
         dydt = self.problem.fun(self.t, self.y, self.p)
+        if not (np.isfinite(dydt).all() and np.isfinite(self.y).all()):
+            self.converged = False
+            self.failure = (f"{self.problem.name}: the states left the domain of the equations "
+                            "(non-finite values, e.g. |F| = 0 in the cylindrical formulation)")
+            dydt = np.nan_to_num(dydt)
         self._spline = CubicHermiteSpline(self.t, self.y, dydt, axis=1)
 
     # -- evaluation ------------------------------------------------------------
@@ -177,6 +182,8 @@ def solve(problem: BoundaryValueProblem, guess, tol: float = DEFAULT_TOL,
     solution = Solution(problem, result.x, result.y, p_out, result.status, result.message, result.niter)
     solution.diagnostics = check(solution, tol)
     failure = "" if result.success else f"solve_bvp: {result.message}"
+    if solution.failure:
+        failure = f"{failure}; {solution.failure}" if failure else solution.failure
     verdict = _verdict(solution.diagnostics, tol)
     if verdict:
         failure = f"{failure}; {verdict}" if failure else verdict

@@ -23,7 +23,7 @@ from numba import njit
 MAX_EXPONENT = 8
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _falling_factorial(n: int, d: int) -> float:
     """n (n-1) ... (n-d+1); zero when the derivative order exceeds the exponent."""
     if d > n:
@@ -34,7 +34,7 @@ def _falling_factorial(n: int, d: int) -> float:
     return value
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _monomial_derivative(powers, a, b, c, d1, d2, d3) -> float:
     """d^(d1+d2+d3) / dk1^d1 dk2^d2 dk3^d3 of k1^a k2^b k3^c, from a power table."""
     if d1 > a or d2 > b or d3 > c:
@@ -46,7 +46,7 @@ def _monomial_derivative(powers, a, b, c, d1, d2, d3) -> float:
     )
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _frenet_curvature_derivatives(k1, k2, S, G, dG, coef) -> float:
     """Add coef * kappa (kappa = |(k1, k2)|) and its derivatives; return coef * kappa.
 
@@ -70,7 +70,7 @@ def _frenet_curvature_derivatives(k1, k2, S, G, dG, coef) -> float:
     return coef * r
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def evaluate_energy(k1, k2, k3, exponents, coefficients, curvature_coef, S, G, dG) -> float:
     """Energy density F at (k1, k2, k3); fills S (3,), G (3, 3) and dG (3, 3, 3).
 

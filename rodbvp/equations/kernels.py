@@ -39,7 +39,7 @@ OBSERVABLES = (
 )
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _solve3(G, v, out):
     """out = G^{-1} v for a 3x3 G by Cramer's rule (G is checked invertible upstream)."""
     a, b, c = G[0, 0], G[0, 1], G[0, 2]
@@ -54,7 +54,7 @@ def _solve3(G, v, out):
     out[2] = (C * v[0] + (b * g - a * h) * v[1] + (a * e - b * d) * v[2]) / det
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _core_point(core, nu, exps, coefs, ccoef, want_jac, work, f, J):
     """Core right-hand side f (5,) at one point; with want_jac also J (5, 6) = df/d(core, nu).
 
@@ -118,7 +118,7 @@ def _core_point(core, nu, exps, coefs, ccoef, want_jac, work, f, J):
     return energy, T, W
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _workspace():
     return (
         np.empty(3), np.empty((3, 3)), np.empty((3, 3, 3)),  # S, G, dG
@@ -129,7 +129,7 @@ def _workspace():
     )
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _cylindrical(S, Fvec, dS, dF, want_jac, out, dout):
     """phi', z' about the force axis (eq:phipzp) and their derivatives d/d(core, nu)."""
     F2 = Fvec[0] ** 2 + Fvec[1] ** 2 + Fvec[2] ** 2
@@ -154,7 +154,7 @@ def _cylindrical(S, Fvec, dS, dF, want_jac, out, dout):
         dout[1, x] = dF[2, x] / Fm - Fvec[2] * dFm / F2
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _frame(q, kappa, out):
     """Quaternion q' = q (0, kappa) / 2 and position Y' = e3(q) (def:Streqs)."""
     w, x, y, z = q[0], q[1], q[2], q[3]
@@ -168,7 +168,7 @@ def _frame(q, kappa, out):
     out[6] = w * w - x * x - y * y + z * z
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _frame_jac(q, kappa, dq, dkappa):
     """d(frame rhs)/dq (7, 4) and d/dkappa (7, 3)."""
     w, x, y, z = q[0], q[1], q[2], q[3]
@@ -188,13 +188,13 @@ def _frame_jac(q, kappa, dq, dkappa):
     dq[6, 0], dq[6, 1], dq[6, 2], dq[6, 3] = 2.0 * w, -2.0 * x, -2.0 * y, 2.0 * z
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _gather_core(y, col, codes, core):
     for i in range(N_CORE):
         core[i] = y[codes[i], col] if codes[i] >= 0 else 0.0
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def evaluate_system(y, nu, length, codes, exps, coefs, ccoef, want_jac):
     """dy/dt (n, m), and with want_jac df/dy (n, n, m) and df/d(nu, L) (n, 2, m).
 
@@ -276,7 +276,7 @@ def evaluate_system(y, nu, length, codes, exps, coefs, ccoef, want_jac):
     return dydt, jac_y, jac_p
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def observables(y, nu, codes, exps, coefs, ccoef):
     """Rows of :data:`OBSERVABLES` at every mesh point: the material force (eq:vecF), its
     square and F.S = F J (eq:H1pH2p), the intrinsic torques, F and kappa.S."""
@@ -299,7 +299,7 @@ def observables(y, nu, codes, exps, coefs, ccoef):
     return out
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def equilibrium_residuals(y, dyds, nu, codes, exps, coefs, ccoef):
     """Residuals of the equilibrium equations for a state y(s) with derivative dyds (per unit s).
 

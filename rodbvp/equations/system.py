@@ -14,7 +14,7 @@ import numpy as np
 
 from rodbvp.energy.models import EnergyModel
 from rodbvp.equations import kernels
-from rodbvp.equations.layout import PARAMETER_NAMES, StateLayout
+from rodbvp.equations.layout import PARAMETER_NAMES, LayoutError, StateLayout
 
 
 @dataclass(frozen=True)
@@ -29,8 +29,22 @@ class RodEquations:
     layout: StateLayout = field(default_factory=StateLayout)
 
     def __post_init__(self) -> None:
+        if self.layout.planar:
+            self._check_planar()
         exps, coefs, ccoef = self.energy.kernel_data()
         object.__setattr__(self, "_kernel_args", (self.layout.codes, exps, coefs, ccoef))
+
+    def _check_planar(self) -> None:
+        """Planar motion (kappa_1 = kappa_3 = 0) is invariant only if S_1 = S_3 = 0 there."""
+        kappa2 = np.linspace(-2.0, 2.0, 9)
+        kappa = np.array([np.zeros_like(kappa2), kappa2, np.zeros_like(kappa2)])
+        S = self.energy.intrinsic_torque(kappa)
+        if np.abs(S[0]).max() > 0 or np.abs(S[2]).max() > 0:
+            raise LayoutError(
+                f"energy {self.energy.name!r} has S_1 or S_3 != 0 at kappa_1 = kappa_3 = 0 "
+                "(spontaneous c1, c3 or a chi23 coupling): planar motion is not an equilibrium; "
+                "use a 3D layout"
+            )
 
     @property
     def parameter_names(self) -> tuple[str, ...]:

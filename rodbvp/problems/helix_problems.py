@@ -1,0 +1,113 @@
+"""Boundary-value problems whose trivial solution is a twisted circular helix.
+
+Force-axis (cylindrical) formulation, SPEC section 3: states kappa_1..3, S_1', S_2', phi, z;
+unknown nu.  Four conditions fix gauges and the twist:
+
+* kappa_1(-L/2) = kappa_1 of the helix (the phase of (kappa_1, kappa_2): the frame rotation
+  of an isotropic rod about its tangent),
+* s3(-L/2) = the parameter ``s3`` (the twist control),
+* phi(-L/2), z(-L/2) (rotation about and translation along the force axis).
+
+Four more are physical:
+
+* ``"a"``: rho(+-L/2) = rho0, Delta phi and Delta z held  -> families I and III (``bc:rho``);
+* ``"b"``: rho(+-L/2) = rho0, |F| and J held              -> family II;
+* ``"c"``: Delta phi, Delta z held, rho'(+-L/2) = 0           -> family II (``bc:phiz``).
+
+Frame-and-position formulation: :func:`clamped_helix` and :func:`pinned_helix` hold the
+ends of the helix in place (clamped: position and frame; pinned: position and the helix's
+end moment as a dead couple).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from rodbvp.bc import conditions as C
+from rodbvp.bvp.problem import T_END, T_START, BoundaryValueProblem
+from rodbvp.equations.layout import StateLayout
+from rodbvp.equations.system import RodEquations
+from rodbvp.exact.helix import Helix, matrix_from_quaternion
+
+FORCE_AXIS_KINDS = ("a", "b", "c")
+
+
+def helix_mesh(helix: Helix, length: float, nodes: int) -> tuple[np.ndarray, np.ndarray]:
+    """Mesh t on [-1/2, 1/2] and the arclengths s = L t."""
+    t = np.linspace(T_START, T_END, nodes)
+    return t, length * t
+
+
+def force_axis_problem(helix: Helix, kind: str = "a", length: float | None = None,
+                       nodes: int = 101) -> tuple[BoundaryValueProblem, tuple]:
+    """Problem (a), (b) or (c) about ``helix`` and the exact helix as (t, y, p) guess."""
+    if kind not in FORCE_AXIS_KINDS:
+        raise ValueError(f"force-axis problem kind must be one of {FORCE_AXIS_KINDS}, got {kind!r}")
+    length = helix.default_length if length is None else length
+    layout = StateLayout(cylindrical=True)
+    equations = RodEquations(helix.energy_model(), layout)
+    t, s = helix_mesh(helix, length, nodes)
+    y = helix.state(s, layout)
+    phi, z = y[layout.row("phi")], y[layout.row("z")]
+    conditions = (
+        C.value("kappa1", "start", float(y[0, 0]))
+        + C.axial_twist("s3")
+        + C.value("phi", "start", float(phi[0]))
+        + C.value("z", "start", float(z[0]))
+    )
+    if kind in ("a", "b"):
+        conditions += C.radius("start", helix.radius) + C.radius("end", helix.radius)
+    if kind == "a":
+        conditions += C.difference("phi", float(phi[-1] - phi[0])) + C.difference("z", float(z[-1] - z[0]))
+    elif kind == "b":
+        sign = 1.0 if helix.force >= 0 else -1.0
+        conditions += C.force_magnitude(abs(helix.force)) + C.axial_torque(sign * helix.axial_torque)
+    else:
+        conditions += (C.difference("phi", float(phi[-1] - phi[0])) + C.difference("z", float(z[-1] - z[0]))
+                       + C.radial_rate("start") + C.radial_rate("end"))
+    problem = BoundaryValueProblem(
+        equations, conditions, {"nu": helix.tension, "L": length, "s3": helix.s3},
+        name=f"helix problem ({kind})",
+        gauges=("kappa1(-L/2): rotation of the cross section about the tangent",
+                "phi(-L/2): rotation about the force axis", "z(-L/2): translation along it"),
+    )
+    return problem, (t, y, np.array([helix.tension]))
+
+
+def _frame_problem(helix: Helix, length: float | None, nodes: int, support: str):
+    length = helix.default_length if length is None else length
+    layout = StateLayout(frame=True)
+    equations = RodEquations(helix.energy_model(), layout)
+    t, s = helix_mesh(helix, length, nodes)
+    y = helix.state(s, layout)
+    quat = y[layout.rows("q0", "q1", "q2", "q3")]
+    pos = y[layout.rows("X", "Y", "Z")]
+    start = C.position("start", tuple(pos[:, 0])) + C.quaternion_norm("start")
+    if support == "clamped":
+        conditions = (start + C.orientation("start", tuple(quat[:, 0]))
+                      + C.position("end", tuple(pos[:, -1])) + C.orientation("end", tuple(quat[:, -1])))
+        gauges = ("|q(-L/2)| = 1",)
+    else:
+        R = matrix_from_quaternion(quat)
+        S_material = equations.intrinsic_torque(y, helix.tension)
+        S_space = np.einsum("ijm,jm->im", R, S_material)
+        # the end couples are dead loads; the rotation of the whole rod about the end-to-end
+        # line is free, fixed here by kappa1(-L/2) (the frame's phase at the first end)
+        conditions = (start + C.value("kappa1", "start", float(y[0, 0]))
+                      + [c for a in "xyz" for c in C.spatial_torque(a, "start", float(S_space["xyz".index(a), 0]))]
+                      + C.position("end", tuple(pos[:, -1]))
+                      + [c for a in "xy" for c in C.spatial_torque(a, "end", float(S_space["xyz".index(a), -1]))])
+        gauges = ("|q(-L/2)| = 1", "kappa1(-L/2): rotation about the tangent")
+    problem = BoundaryValueProblem(equations, conditions, {"nu": helix.tension, "L": length},
+                                   name=f"{support} helix", gauges=gauges)
+    return problem, (t, y, np.array([helix.tension]))
+
+
+def clamped_helix(helix: Helix, length: float | None = None, nodes: int = 101):
+    """Both ends clamped at the helix's end positions and frames (frame formulation)."""
+    return _frame_problem(helix, length, nodes, "clamped")
+
+
+def pinned_helix(helix: Helix, length: float | None = None, nodes: int = 101):
+    """Both ends pinned at the helix's end positions under the helix's end couples."""
+    return _frame_problem(helix, length, nodes, "pinned")

@@ -1,0 +1,114 @@
+"""Classical problems whose trivial solution is straight: Greenhill's twisted rod and the
+planar Euler elastica.
+
+Greenhill (frame formulation, isotropic rod along z, states kappa, S', q, Y; unknown nu):
+
+* clamped: both ends clamped in orientation, the second turned by the parameter
+  ``twist`` about z; the second end on the z axis but free to slide along it under the
+  axial force T = 0 (``sliding``).  Holding the end distance at exactly L instead would
+  leave the tension of the inextensible straight rod undetermined: singular everywhere.
+* hinged: both ends on the z axis (the second sliding with T = 0), each free to turn
+  under the dead axial couple M = the parameter ``M`` (S = M z_hat at the first end,
+  S_x = S_y = 0 at the second), the rotation about z fixed by q3(-L/2) = 0.
+
+Elastica (planar layout: kappa_2, S_2', psi, x, z; unknown nu): pinned-pinned under the
+compressive load P = the parameter ``P``: kappa_2(+-L/2) = 0, both ends on the z axis.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from scipy.special import ellipk
+
+from rodbvp.bc import conditions as C
+from rodbvp.bvp.problem import T_END, T_START, BoundaryValueProblem
+from rodbvp.energy.models import EnergyModel, isotropic_kirchhoff
+from rodbvp.equations.layout import StateLayout
+from rodbvp.equations.system import RodEquations
+from rodbvp.exact.helix import quaternion_about_z
+
+
+def straight_twisted_state(layout: StateLayout, kappa3: float, length: float, t: np.ndarray) -> np.ndarray:
+    """The straight rod along z from the origin with uniform twist kappa3."""
+    s = length * (t - T_START)
+    y = np.zeros((layout.n, t.size))
+    y[layout.row("kappa3")] = kappa3
+    y[layout.rows("q0", "q1", "q2", "q3")] = quaternion_about_z(kappa3 * s)
+    y[layout.row("Z")] = s
+    return y
+
+
+def greenhill(support: str, twist: float, chi3: float = 1.0, length: float = 1.0,
+              nodes: int = 201) -> tuple[BoundaryValueProblem, tuple]:
+    """Greenhill's problem (``support`` = "clamped" or "hinged") at axial torque
+    s3 = chi3 * twist / length, and the straight solution as (t, y, p)."""
+    energy = isotropic_kirchhoff(chi3=chi3)
+    layout = StateLayout(frame=True)
+    equations = RodEquations(energy, layout)
+    kappa3 = twist / length
+    s3 = chi3 * kappa3
+    nu = 0.5 * chi3 * kappa3 ** 2  # F_3 = -(kappa3 s3 - chi3 kappa3^2 / 2 - nu) = 0
+    start = C.position("start") + C.quaternion_norm("start")
+    end = C.position("end", axes=("x", "y")) + C.sliding("end", 0.0)
+    if support == "clamped":
+        conditions = start + C.orientation("start") + end + C.end_rotation("twist")
+        parameters = {"nu": nu, "L": length, "twist": twist}
+        gauges = ("|q(-L/2)| = 1",)
+    elif support == "hinged":
+        conditions = (start + C.value("q3", "start", 0.0)
+                      + C.pinned("start", moment=(0.0, 0.0, "M"), axes=())
+                      + end + C.spatial_torque("x", "end", 0.0) + C.spatial_torque("y", "end", 0.0))
+        conditions = [c if c.target != (0.0, 0.0, "M") else c for c in conditions]
+        parameters = {"nu": nu, "L": length, "M": s3}
+        gauges = ("|q(-L/2)| = 1", "q3(-L/2) = 0: rotation of the rod about z")
+    else:
+        raise ValueError(f"Greenhill support must be 'clamped' or 'hinged', got {support!r}")
+    problem = BoundaryValueProblem(equations, conditions, parameters, name=f"Greenhill {support}",
+                                   gauges=gauges)
+    t = np.linspace(T_START, T_END, nodes)
+    return problem, (t, straight_twisted_state(layout, kappa3, length, t), np.array([nu]))
+
+
+def elastica_end_rotation(load: float, length: float = 1.0) -> float:
+    """Inverse of sqrt(P) L = 2 K(k), k = sin(theta0 / 2): the first-mode end rotation."""
+    from scipy.optimize import brentq
+
+    target = np.sqrt(load) * length / 2
+    if target <= np.pi / 2:
+        return 0.0
+    m = brentq(lambda m: ellipk(m) - target, 0.0, 1.0 - 1e-16)
+    return 2 * np.arcsin(np.sqrt(m))
+
+
+def elastica_load(end_rotation: float, length: float = 1.0) -> float:
+    """P of the first buckled mode with end rotation theta0: sqrt(P) L = 2 K(sin(theta0/2))."""
+    k = np.sin(end_rotation / 2)
+    return (2 * ellipk(k * k) / length) ** 2
+
+
+def elastica_pinned(load: float, length: float = 1.0, energy: EnergyModel | None = None,
+                    amplitude: float = 0.0, nodes: int = 201) -> tuple[BoundaryValueProblem, tuple]:
+    """Pinned-pinned planar elastica under compressive load P, with a first-mode guess of
+    end rotation ``amplitude`` (0: the straight rod)."""
+    energy = isotropic_kirchhoff() if energy is None else energy
+    layout = StateLayout(planar=True)
+    equations = RodEquations(energy, layout)
+    conditions = (C.value("kappa2", "start", 0.0) + C.value("kappa2", "end", 0.0)
+                  + C.value("x", "start", 0.0) + C.value("z", "start", 0.0) + C.value("x", "end", 0.0)
+                  + C.compressive_load("P"))
+    problem = BoundaryValueProblem(equations, conditions, {"nu": -load, "L": length, "P": load},
+                                   name="pinned elastica")
+    t = np.linspace(T_START, T_END, nodes)
+    phase = np.pi * (t - T_START)
+    psi = amplitude * np.cos(phase)
+    kappa2 = -amplitude * np.pi / length * np.sin(phase)
+    y = np.zeros((layout.n, nodes))
+    y[layout.row("kappa2")] = kappa2
+    y[layout.row("dS2")] = -amplitude * (np.pi / length) ** 2 * np.cos(phase)
+    y[layout.row("psi")] = psi
+    ds = length * np.gradient(t)
+    y[layout.row("x")] = np.concatenate([[0.0], np.cumsum(0.5 * (np.sin(psi[1:]) + np.sin(psi[:-1])) * ds[1:])])
+    y[layout.row("z")] = np.concatenate([[0.0], np.cumsum(0.5 * (np.cos(psi[1:]) + np.cos(psi[:-1])) * ds[1:])])
+    # at a moment-free end F_3 = nu and F . e3 = -P cos(psi)
+    nu = -load * np.cos(amplitude)
+    return problem, (t, y, np.array([nu]))
