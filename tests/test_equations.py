@@ -79,8 +79,12 @@ def _regular_states(rng, equations, nu, m=9):
     return np.array(columns).T
 
 
-@pytest.mark.parametrize("layout", LAYOUTS)
-@pytest.mark.parametrize("model", MODELS)
+#: Planar motion is an equilibrium only for energies with S_1 = S_3 = 0 at kappa_1 = kappa_3 = 0.
+PLANAR_MODELS = {"isotropic", "anharmonic"}
+JACOBIAN_CASES = [(m, lay) for m in MODELS for lay in LAYOUTS if lay != "planar" or m in PLANAR_MODELS]
+
+
+@pytest.mark.parametrize("model, layout", JACOBIAN_CASES)
 def test_jacobians_match_central_differences(model, layout, rng):
     equations = RodEquations(MODELS[model], LAYOUTS[layout])
     n = equations.layout.n

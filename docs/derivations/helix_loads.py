@@ -24,6 +24,7 @@ import mpmath
 import sympy as sp
 
 FAILURES: list[str] = []
+THETA = None   # the twist angle q s of the helix, set below
 
 
 def ok(label: str, condition: bool) -> None:
@@ -34,9 +35,22 @@ def ok(label: str, condition: bool) -> None:
         FAILURES.append(label)
 
 
+_t, _u = sp.symbols("t_half u_half", real=True)
+
+
 def zero(expr) -> bool:
-    """True when expr simplifies to zero."""
-    return sp.simplify(sp.expand_trig(sp.simplify(expr))) == 0
+    """True when expr vanishes identically.
+
+    Exact and fast: sin/cos of the twist angle theta and of alpha are replaced by their
+    rational (half-angle tangent) parametrisations, so expr becomes a rational function
+    whose numerator must expand to 0.
+    """
+    e = sp.sympify(expr).doit()
+    if THETA is not None:
+        e = e.xreplace({sp.sin(THETA): 2 * _u / (1 + _u ** 2), sp.cos(THETA): (1 - _u ** 2) / (1 + _u ** 2)})
+    e = sp.expand_trig(e)
+    e = e.xreplace({sp.sin(a): 2 * _t / (1 + _t ** 2), sp.cos(a): (1 - _t ** 2) / (1 + _t ** 2)})
+    return sp.expand(sp.numer(sp.together(e))) == 0
 
 
 def zero_numeric(expr, symbols, samples=4, seed=1) -> bool:
@@ -64,6 +78,8 @@ kap0 = sp.sin(a) ** 2 / rho                      # ktISOhlx
 tau0 = sp.sin(2 * a) / (2 * rho)                 # ktISOhlx
 ell = rho / sp.sin(a)                            # ell = (kappa^2 + tau^2)^(-1/2)
 pitch = rho * sp.cos(a) / sp.sin(a)              # p = rho cot(alpha)
+ok("self-test of zero(): sin^2 + cos^2 - 1 == 0, sin(alpha) != 0, sin(2a) - 2 sin cos == 0",
+   zero(sp.sin(a) ** 2 + sp.cos(a) ** 2 - 1) and not zero(sp.sin(a)) and zero(sp.sin(2 * a) - 2 * sp.sin(a) * sp.cos(a)))
 ok("ell^2 = 1/(kappa0^2 + tau0^2)", zero(ell ** 2 * (kap0 ** 2 + tau0 ** 2) - 1))
 
 # --------------------------------------------------------------------------------------
@@ -107,6 +123,7 @@ ok("E3 ELeqsaniso is eq:EL12 with S = K(kappa - c), H = -F", zero(E1 - paper_E1)
 kap3 = s3 / chi3 + c3
 q = kap3 - tau0
 th = q * s
+THETA = th
 K1, K2 = kap0 * sp.sin(th), kap0 * sp.cos(th)
 fac = 1 - c0 / kap0
 SS = [fac * K1, fac * K2, s3]
@@ -257,36 +274,44 @@ ok("E6 c_kappa(2) = printed with ell = 1 (rho -> sin a, p -> cos a) and its firs
    zero_numeric(sin_rho(ck2 - paper_ck2(rho, pitch, ell, lin_factor=2)), rng_syms))
 ok("E6 ... the first term NOT doubled fails even with ell = 1 (numeric)",
    not zero_numeric(sin_rho(ck2 - paper_ck2(rho, pitch, ell)), rng_syms))
+corr_ck2 = (2 * (tau0 - s3) ** 2 * (-ell * tau0 * f2 + z2 - j2 / ell + tau0 * s32)
+            + 2 * (tau0 - s3) * (j1 - ell * tau0 * s31) * f1 - j1 ** 2 / rho ** 2
+            + 2 * (kap0 ** 2 * s3 + tau0 ** 3) / (kap0 * sp.sin(a)) * s31 * j1
+            - tau0 * (tau0 ** 3 / kap0 ** 2 - tau0 + 2 * s3) * s31 ** 2)
+ok("E6 c_kappa(2) in general units (ERRATA form) (numeric)", zero_numeric(ck2 - corr_ck2, rng_syms))
 
 # E7 solution of kappa1'^2 + c0 kappa1^2 + c1 kappa1 = c2
-kM, kc, Qs, A0, A1, A2 = sp.symbols("kappaM kappac Q C0 C1 C2", real=True)
-sol_k1 = kM * sp.sin(Qs * s) + kc
-ode = sp.expand(sp.diff(sol_k1, s) ** 2 + Qs ** 2 * sol_k1 ** 2 + A1 * sol_k1 - A2)
-ode = sp.expand(sp.simplify(ode.subs(sp.cos(Qs * s) ** 2, 1 - sp.sin(Qs * s) ** 2)))
-sols = sp.solve([ode.coeff(sp.sin(Qs * s)), ode.subs(sp.sin(Qs * s), 0)], [kc, kM], dict=True)
-kc_sol = sols[0][kc]
-kM2_sol = sp.simplify(sols[0][kM] ** 2)
-ok("E7 kappa_c(1) = -c_k1/(2 c_k0) (paper: +c_k1/(2 c_k0))", zero(kc_sol + A1 / (2 * Qs ** 2)))
-ok("E7 kappa_M(1)^2 = c_k2/c_k0 + c_k1^2/(4 c_k0^2) (paper: minus)",
-   zero(kM2_sol - (A2 / Qs ** 2 + A1 ** 2 / (4 * Qs ** 4))))
+kM, Qs, A1, A2 = sp.symbols("kappaM Q c_k1 c_k2", real=True)
+Sq = sp.Symbol("Sq")        # sin Q(s - s0); cos^2 = 1 - Sq^2
+
+
+def residual(kc_, kM2_):
+    k1_ = kM * Sq + kc_          # kappa_(1);  kappa_(1)'^2 = kM^2 Q^2 (1 - Sq^2)
+    e = sp.expand(kM ** 2 * Qs ** 2 * (1 - Sq ** 2) + Qs ** 2 * k1_ ** 2 + A1 * k1_ - A2)
+    return sp.expand(e.subs(kM ** 2, kM2_).subs(kM, sp.sqrt(kM2_)))
+
+
+ok("E7 kappa_c(1) = -c_k1/(2 c_k0), kappa_M(1)^2 = c_k2/c_k0 + c_k1^2/(4 c_k0^2) solve it (c_k0 = Q^2)",
+   residual(-A1 / (2 * Qs ** 2), A2 / Qs ** 2 + A1 ** 2 / (4 * Qs ** 4)) == 0)
+ok("E7 the paper's kappa_c(1) = +c_k1/(2 c_k0), kappa_M(1)^2 = c_k2/c_k0 - c_k1^2/(4 c_k0^2) do not",
+   residual(A1 / (2 * Qs ** 2), A2 / Qs ** 2 - A1 ** 2 / (4 * Qs ** 4)) != 0)
 
 # E8 crhophiz coefficients: rho, phi', z' from eq:rhocyl, eq:phipzp (f > 0: s3 = tau0 + w, w > 0)
-w = sp.Symbol("w", positive=True)
-hw = {k_: v.subs(s3, tau0 + w) for k_, v in h0.items()}
-Rho = sp.sqrt(kap ** 2 + S3 ** 2 - jj ** 2) / ff
+# rho from eq:rhocyl, f^2 rho^2 = kappa^2 + s3^2 - j^2 =: N, so (implicitly, no sqrt)
+# d rho = (dN - 2 rho^2 f df)/(2 rho f^2) at rho = rho_(0).
+Nrho = kap ** 2 + S3 ** 2 - jj ** 2
+f0, j0 = (s3 - tau0) / ell, ell * (kap0 ** 2 + s3 * tau0)
+ok("rho_(0) from eq:rhocyl is rho", zero(Nrho.subs(h0) - f0 ** 2 * rho ** 2))
+dR = {v: ((sp.diff(Nrho, v) - (2 * rho ** 2 * ff if v == ff else 0)) / (2 * rho * ff ** 2)).subs(h0)
+      for v in (kap,) + P}
+ok("c_rho(0) = kappa0/(f0^2 rho0)", zero(dR[kap] - kap0 / (f0 ** 2 * rho)))
+ok("c_rho(1): f1, j1 coefficients -rho0/f0, -j0/(f0^2 rho0) as printed",
+   zero(dR[ff] + rho / f0) and zero(dR[jj] + j0 / (f0 ** 2 * rho)))
+ok("E8 c_rho(1): s31 coefficient is +s3/(f0^2 rho0) (paper: -s3/(f0^2 rho0))",
+   zero(dR[S3] - s3 / (f0 ** 2 * rho)) and not zero(dR[S3] + s3 / (f0 ** 2 * rho)))
 Phi = (ff * S3 - jj * (-kap ** 2 / 2 + ze)) / (kap ** 2 + S3 ** 2 - jj ** 2)
 Zp = (-kap ** 2 / 2 + ze) / ff
-sw = lambda e: sp.simplify(e.subs(s3, tau0 + w))  # noqa: E731
-f0w, j0w = sw((s3 - tau0) / ell), sw(ell * (kap0 ** 2 + s3 * tau0))
-ok("rho_(0) from eq:rhocyl is rho", zero(Rho.subs(hw) - rho))
-dR = {v: sp.diff(Rho, v).subs(hw) for v in (kap,) + P}
-ok("c_rho(0) = kappa0/(f0^2 rho0)", zero(dR[kap] - kap0 / (f0w ** 2 * rho)))
-ok("c_rho(1): f1, j1 coefficients -rho0/f0, -j0/(f0^2 rho0) as printed",
-   zero(dR[ff] + rho / f0w) and zero(dR[jj] + j0w / (f0w ** 2 * rho)))
-ok("E8 c_rho(1): s31 coefficient is +s3/(f0^2 rho0) (paper: -s3/(f0^2 rho0))",
-   zero(dR[S3] - sw(s3) / (f0w ** 2 * rho)) and not zero(dR[S3] + sw(s3) / (f0w ** 2 * rho)))
 z0_, s30 = zeta0, s3
-f0, j0 = (s3 - tau0) / ell, ell * (kap0 ** 2 + s3 * tau0)
 c_phi0 = kap0 / (f0 ** 3 * rho ** 3) * (((2 * z0_ - kap0 ** 2) / (f0 * rho) + f0 * rho) * j0 - 2 * s30 / rho)
 c_phi1 = {ff: s30 / (f0 ** 2 * rho ** 2),
           jj: ((j0 * (kap0 ** 2 - 2 * z0_) / f0 + 2 * s30) * j0 / (f0 * rho ** 2) + kap0 ** 2 / 2 - z0_) / (f0 ** 2 * rho ** 2),

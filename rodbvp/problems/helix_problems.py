@@ -3,8 +3,9 @@
 Force-axis (cylindrical) formulation, SPEC section 3: states kappa_1..3, S_1', S_2', phi, z;
 unknown nu.  Four conditions fix gauges and the twist:
 
-* kappa_1(-L/2) = kappa_1 of the helix (the phase of (kappa_1, kappa_2): the frame rotation
-  of an isotropic rod about its tangent),
+* kappa_1(-L/2) = 0 (the phase of (kappa_1, kappa_2): the frame rotation of an isotropic
+  rod about its tangent; the helix is re-phased so that theta(-L/2) = 0, which leaves the
+  gauge copy theta = pi as the only other root, far from any guess near the helix),
 * s3(-L/2) = the parameter ``s3`` (the twist control),
 * phi(-L/2), z(-L/2) (rotation about and translation along the force axis).
 
@@ -20,6 +21,8 @@ end moment as a dead couple).
 """
 
 from __future__ import annotations
+
+from dataclasses import replace
 
 import numpy as np
 
@@ -40,17 +43,19 @@ def helix_mesh(helix: Helix, length: float, nodes: int) -> tuple[np.ndarray, np.
 
 def force_axis_problem(helix: Helix, kind: str = "a", length: float | None = None,
                        nodes: int = 101) -> tuple[BoundaryValueProblem, tuple]:
-    """Problem (a), (b) or (c) about ``helix`` and the exact helix as (t, y, p) guess."""
+    """Problem (a), (b) or (c) about ``helix`` and the exact helix (phase theta(-L/2) = 0)
+    as (t, y, p) guess."""
     if kind not in FORCE_AXIS_KINDS:
         raise ValueError(f"force-axis problem kind must be one of {FORCE_AXIS_KINDS}, got {kind!r}")
     length = helix.default_length if length is None else length
+    helix = replace(helix, s0=-length / 2)
     layout = StateLayout(cylindrical=True)
     equations = RodEquations(helix.energy_model(), layout)
     t, s = helix_mesh(helix, length, nodes)
     y = helix.state(s, layout)
     phi, z = y[layout.row("phi")], y[layout.row("z")]
     conditions = (
-        C.value("kappa1", "start", float(y[0, 0]))
+        C.value("kappa1", "start", 0.0)
         + C.axial_twist("s3")
         + C.value("phi", "start", float(phi[0]))
         + C.value("z", "start", float(z[0]))
@@ -76,6 +81,7 @@ def force_axis_problem(helix: Helix, kind: str = "a", length: float | None = Non
 
 def _frame_problem(helix: Helix, length: float | None, nodes: int, support: str):
     length = helix.default_length if length is None else length
+    helix = replace(helix, s0=-length / 2)
     layout = StateLayout(frame=True)
     equations = RodEquations(helix.energy_model(), layout)
     t, s = helix_mesh(helix, length, nodes)
@@ -93,7 +99,7 @@ def _frame_problem(helix: Helix, length: float | None, nodes: int, support: str)
         S_space = np.einsum("ijm,jm->im", R, S_material)
         # the end couples are dead loads; the rotation of the whole rod about the end-to-end
         # line is free, fixed here by kappa1(-L/2) (the frame's phase at the first end)
-        conditions = (start + C.value("kappa1", "start", float(y[0, 0]))
+        conditions = (start + C.value("kappa1", "start", 0.0)
                       + [c for a in "xyz" for c in C.spatial_torque(a, "start", float(S_space["xyz".index(a), 0]))]
                       + C.position("end", tuple(pos[:, -1]))
                       + [c for a in "xy" for c in C.spatial_torque(a, "end", float(S_space["xyz".index(a), -1]))])

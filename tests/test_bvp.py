@@ -1,0 +1,181 @@
+"""BVP layer: end conditions, the checked solve wrapper, the linearised problem."""
+
+import numpy as np
+import pytest
+from scipy.integrate import solve_ivp
+
+from rodbvp.bc import conditions as C
+from rodbvp.bvp.critical import locate_critical
+from rodbvp.bvp.linearized import linearize
+from rodbvp.bvp.problem import BoundaryValueProblem, ProblemDefinitionError
+from rodbvp.bvp.solve import ConvergenceError, solution_from_states, solve
+from rodbvp.energy.models import anisotropic_kirchhoff, isotropic_kirchhoff
+from rodbvp.equations.layout import LayoutError, StateLayout
+from rodbvp.equations.system import RodEquations
+from rodbvp.exact.helix import Helix
+from rodbvp.problems.helix_problems import clamped_helix, force_axis_problem, pinned_helix
+from rodbvp.problems.straight_rod import elastica_load, elastica_pinned, greenhill
+
+GREENHILL_CLAMPED = 2 * 4.493409457909064  # twice the first positive root of tan x = x
+CURVATURE_TOL = 1e-8
+BUILDERS = {
+    "clamped": clamped_helix,
+    "pinned": pinned_helix,
+    "a": lambda h: force_axis_problem(h, "a"),
+    "b": lambda h: force_axis_problem(h, "b"),
+    "c": lambda h: force_axis_problem(h, "c"),
+}
+
+
+@pytest.mark.parametrize("support", BUILDERS)
+@pytest.mark.parametrize("alpha, s3", [(0.6, 1.2), (1.1, -0.4)])
+def test_helix_recovered_from_perturbed_guess(support, alpha, s3, rng):
+    helix = Helix(alpha=alpha, radius=1.3, chi3=2 / 3, s3=s3)
+    problem, (t, y, p) = BUILDERS[support](helix)
+    guess = y.copy()
+    guess[:5] *= rng.uniform(1.1, 1.2)  # curvatures 10-20 % off
+    if support in ("a", "b", "c"):
+        guess[2] = y[2]  # the cylindrical formulation is fragile in kappa3 (see notes)
+    solution = solve(problem, (t, guess, 1.1 * p), tol=1e-10)
+    assert solution.converged, solution.failure
+    np.testing.assert_allclose(solution(t)[:5], y[:5], atol=CURVATURE_TOL)
+    assert solution.nu == pytest.approx(helix.tension, abs=1e-10)
+    assert solution.force == pytest.approx(abs(helix.force), abs=1e-10)
+    assert abs(solution.axial_torque) == pytest.approx(helix.axial_torque, abs=1e-10)
+    assert solution.energy == pytest.approx(helix.energy(), rel=1e-9)
+    assert solution.s3 == pytest.approx(helix.s3, abs=1e-10)
+
+
+@pytest.mark.parametrize("end_rotation", [0.5, 1.5, 2.5])
+def test_pinned_elastica_matches_elliptic_solution(end_rotation):
+    """sqrt(P) L = 2 K(k), k = sin(theta0 / 2), to 1e-8 in P."""
+    load = elastica_load(end_rotation)
+    problem, guess = elastica_pinned(load, amplitude=0.9 * end_rotation)
+    solution = solve(problem, guess, tol=1e-10)
+    assert solution.converged, solution.failure
+    theta0 = abs(solution(np.array([-0.5]))[problem.equations.layout.row("psi"), 0])
+    assert theta0 == pytest.approx(end_rotation, rel=1e-3)  # the buckled, not the straight state
+    assert elastica_load(theta0) == pytest.approx(load, rel=1e-8)
+
+
+def test_wrong_condition_count_is_refused():
+    equations = RodEquations(isotropic_kirchhoff(), StateLayout(cylindrical=True))
+    with pytest.raises(ProblemDefinitionError, match=r"7 states \+ 1 unknown.*need 8.*7 are given"):
+        BoundaryValueProblem(equations, C.value("kappa1", "start", 0.0) * 7, {"nu": 0.0, "L": 1.0})
+
+
+def test_unknown_target_parameter_is_refused():
+    equations = RodEquations(isotropic_kirchhoff(), StateLayout())
+    conditions = C.axial_twist("twist") + C.value("kappa1", "start", 0.0) * 5
+    with pytest.raises(ProblemDefinitionError, match="twist"):
+        BoundaryValueProblem(equations, conditions, {"nu": 0.0, "L": 1.0})
+
+
+def test_frame_conditions_need_a_frame_layout():
+    equations = RodEquations(isotropic_kirchhoff(), StateLayout())
+    with pytest.raises(ProblemDefinitionError, match="frame=True"):
+        BoundaryValueProblem(equations, C.quaternion_norm() + C.value("kappa1", "start", 0.0) * 5,
+                             {"nu": 0.0, "L": 1.0})
+
+
+def test_planar_layout_refuses_non_planar_energy():
+    with pytest.raises(LayoutError, match="planar"):
+        RodEquations(anisotropic_kirchhoff(c3=0.2), StateLayout(planar=True))
+
+
+def _all_kinds_problem():
+    """A problem touching every condition kind (counts need not be physical here)."""
+    energy = anisotropic_kirchhoff(chi2=1.3, chi3=0.8, chi13=0.1)
+    layout = StateLayout(cylindrical=True, frame=True)
+    conditions = (C.value("kappa1", "start", 0.1) + C.difference("phi", 0.3) + C.axial_twist("s3")
+                  + C.intrinsic_torque(0, "end", 0.2) + C.force_magnitude(0.5, "end") + C.axial_torque("s3")
+                  + C.radius("end", 1.0) + C.radial_rate("start") + C.quaternion_norm("end")
+                  + C.orientation("end", (0.9, 0.1, 0.2, 0.3), components=(1, 2)) + C.end_rotation("twist")
+                  + C.spatial_force("x", 0.1, "end") + C.spatial_torque("z", "start", "s3")
+                  + C.hold_parameter("nu", 0.2) + C.position("end", (0.0, 1.0, 2.0), axes=("y",)))
+    params = {"nu": 0.3, "L": 2.0, "s3": 0.4, "twist": 0.7}
+    return BoundaryValueProblem(RodEquations(energy, layout), conditions, params,
+                                unknowns=("nu", "s3", "twist", "L"))
+
+
+def test_bc_jacobian_matches_finite_differences(rng):
+    problem = _all_kinds_problem()
+    n = problem.equations.layout.n
+    ya, yb = rng.normal(scale=0.7, size=n), rng.normal(scale=0.7, size=n)
+    p = np.array([0.3, 0.4, 0.7, 2.0])
+    ja, jb, jp = problem.bc_jac(ya, yb, p)
+    h = 1e-6
+    fa = np.array([(problem.bc(ya + h * e, yb, p) - problem.bc(ya - h * e, yb, p)) / (2 * h) for e in np.eye(n)]).T
+    fb = np.array([(problem.bc(ya, yb + h * e, p) - problem.bc(ya, yb - h * e, p)) / (2 * h) for e in np.eye(n)]).T
+    fp = np.array([(problem.bc(ya, yb, p + h * e) - problem.bc(ya, yb, p - h * e)) / (2 * h) for e in np.eye(4)]).T
+    for analytic, fd in ((ja, fa), (jb, fb), (jp, fp)):
+        np.testing.assert_allclose(analytic, fd, rtol=1e-6, atol=1e-6 * max(1.0, np.abs(fd).max()))
+
+
+def test_planar_conditions_jacobian(rng):
+    problem, (t, y, p) = elastica_pinned(12.0, amplitude=1.0)
+    ya, yb = y[:, 0] + 0.1 * rng.normal(size=5), y[:, -1] + 0.1 * rng.normal(size=5)
+    ja, jb, jp = problem.bc_jac(ya, yb, p)
+    h = 1e-6
+    fa = np.array([(problem.bc(ya + h * e, yb, p) - problem.bc(ya - h * e, yb, p)) / (2 * h) for e in np.eye(5)]).T
+    np.testing.assert_allclose(ja, fa, atol=1e-7)
+
+
+def test_shooting_matrix_matches_finite_differences():
+    """The variational integration equals differences of IVP shots from perturbed data."""
+    helix = Helix(alpha=0.8, radius=1.0, chi3=0.7, s3=0.9)
+    problem, (t, y, p) = clamped_helix(helix)
+    solution = solution_from_states(problem, t, y, p)
+    lin = linearize(solution)
+    n = problem.equations.layout.n
+
+    def shoot(y0, params):
+        sol = solve_ivp(lambda tt, yy: problem.fun(tt, yy[:, None], params)[:, 0], (-0.5, 0.5), y0,
+                        method="DOP853", rtol=1e-12, atol=1e-12)
+        return problem.bc(y0, sol.y[:, -1], params)
+
+    h = 1e-6
+    columns = []
+    for j in range(n + 1):
+        e = np.zeros(n + 1)
+        e[j] = h
+        columns.append((shoot(y[:, 0] + e[:n], p + e[n:]) - shoot(y[:, 0] - e[:n], p - e[n:])) / (2 * h))
+    np.testing.assert_allclose(lin.matrix, np.array(columns).T, atol=1e-6 * np.abs(lin.matrix).max())
+
+
+def test_exact_states_that_are_no_solution_are_flagged():
+    helix = Helix(alpha=0.8, radius=1.0, chi3=0.7, s3=0.9)
+    problem, (t, y, p) = clamped_helix(helix, nodes=401)
+    assert solution_from_states(problem, t, y, p).converged
+    bad = solution_from_states(problem, t, y, p + 0.1)
+    assert not bad.converged and "ode_residual" in bad.failure
+
+
+def test_failure_is_reported_with_advice():
+    helix = Helix(alpha=0.6, radius=1.0, chi3=2 / 3, s3=1.2)
+    problem, (t, y, p) = force_axis_problem(helix, "a", nodes=11)
+    with pytest.raises(ConvergenceError, match="Try"):
+        solve(problem, (t, 3 * y, p), tol=1e-10, max_nodes=30, raise_on_failure=True)
+
+
+def _greenhill_linearization(support):
+    def at(x):
+        problem, (t, y, p) = greenhill(support, x, chi3=1.0, nodes=401)
+        return linearize(solution_from_states(problem, t, y, p))
+    return at
+
+
+@pytest.mark.parametrize("support, bracket, expected", [
+    ("clamped", (8.5, 9.5), GREENHILL_CLAMPED),
+    ("hinged", (6.0, 6.5), 2 * np.pi),
+])
+def test_greenhill_critical_twist(support, bracket, expected):
+    """M L / B where both smallest singular values vanish (a double kernel: no sign change)."""
+    point = locate_critical(_greenhill_linearization(support), *bracket)
+    assert point.value == pytest.approx(expected, rel=1e-8)
+    assert point.kernel_dimension == 2 and point.kind == "double"
+
+
+def test_greenhill_regular_below_critical():
+    lin = _greenhill_linearization("clamped")(5.0)
+    assert lin.smallest > 1e-3 * lin.singular_values[0]
