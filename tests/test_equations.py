@@ -23,6 +23,7 @@ MODELS = {
     "coupled": anisotropic_kirchhoff(chi2=1.2, chi3=0.9) + bend_twist_coupling(0.2, -0.15),
     "anharmonic": anisotropic_kirchhoff(chi2=1.1, chi3=0.7)
     + anisotropic_cubic(0.1, -0.2, 0.05, 0.1, 0.03) + anisotropic_quartic(0.05, 0.02, 0.1, 0.07, 0.01),
+    "anisotropic_plain": anisotropic_kirchhoff(chi2=1.3, chi3=0.8) + anisotropic_quartic(0.05, 0.02),
 }
 LAYOUTS = {
     "core": StateLayout(),
@@ -80,7 +81,7 @@ def _regular_states(rng, equations, nu, m=9):
 
 
 #: Planar motion is an equilibrium only for energies with S_1 = S_3 = 0 at kappa_1 = kappa_3 = 0.
-PLANAR_MODELS = {"isotropic", "anharmonic"}
+PLANAR_MODELS = {"isotropic", "anisotropic_plain"}
 JACOBIAN_CASES = [(m, lay) for m in MODELS for lay in LAYOUTS if lay != "planar" or m in PLANAR_MODELS]
 
 

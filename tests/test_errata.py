@@ -375,6 +375,11 @@ def test_E9_fig7_limits(family):
     assert h == pytest.approx(R ** 2 / chi3, rel=1e-12)             # (rho0 Q)^2/chi3
     paper_nu = rho ** 2 * (line.zeta + line.s3 / (2 * chi3))       # with the slipped formula
     assert paper_nu == pytest.approx(rho * R / (2 * chi3)) and abs(paper_nu - nu) > 1e-2
+    # remark: the maximum of rho0^2 f0 over alpha is rho0 Q exactly (Cauchy-Schwarz)
+    top = np.pi / 4 if R ** 2 < 1 else np.pi / 2
+    fmax = max(rho ** 2 * Helix(a, radius=rho, chi3=chi3, s3=_plus_root(a, rho, R)).force
+               for a in np.linspace(0.0, top, 4001))
+    assert fmax == pytest.approx(R, rel=1e-6)
     if R ** 2 < 1:                                                   # II n = 1 ends at alpha = pi/4
         assert R ** 2 - np.sin(np.pi / 4) ** 4 == pytest.approx(0.0, abs=1e-15)
         return

@@ -360,6 +360,10 @@ ok("E9 Fig7(a) rho^2 f0 -> sqrt((rho Q)^2 - 1) for the circle", zero(circle["f"]
 ok("E9 Fig7(a) f0 > 0 (+ root, 0<a<pi/2): rho(s3 - tau0) = rho tau0 + sqrt(.) > 0",
    zero(rho * (plus_root(a) - tau0) - (rho * tau0 + root)))
 ok("E9 Fig7(a) pure bending f0 = -kappa0 cos(a)/rho < 0", zero(loads(a, 0)["f"] + sp.sin(a) ** 2 * sp.cos(a)))
+cmax = (-R + sp.sqrt(R ** 2 + 4)) / 2          # cos(alpha) with sin^2(alpha) = R cos(alpha)
+g = (1 - cmax ** 2) * cmax + sp.sqrt(1 - cmax ** 2) * sp.sqrt(R ** 2 - (1 - cmax ** 2) ** 2)
+ok("E9 remark: max over alpha of rho^2 f0 is exactly rho Q (Cauchy-Schwarz; at sin^2 a = rho Q cos a)",
+   zero_numeric(g - R, [(R, 0.3, 3.0)]))
 ok("E9 Fig7(b) rho j0 = rho Q for the line; 0 in pure bending", zero(line["j"] - R) and zero(bline["j"]))
 ok("E9 Fig7(b) rho j0 = 1 for the circle (all cases)", zero(circle["j"] - 1) and zero(bcircle["j"] - 1))
 ok("E9 Fig7(b) pure bending rho j0 = sin^3(a): monotone, no interior maximum ('in all cases' is wrong there)",
