@@ -415,7 +415,7 @@ def test_E9_fig7_pure_bending():
 
 
 def test_E9_family_III_numbers():
-    x1, x2, x3 = TAN_ROOTS
+    x1 = TAN_ROOTS[0]
     assert [round(x, 3) for x in TAN_ROOTS] == [4.493, 7.725, 10.904]
     assert [round(x / np.pi, 3) for x in TAN_ROOTS] == [1.43, 2.459, 3.471]
     assert round((x1 / np.pi) ** 2, 3) == 2.046

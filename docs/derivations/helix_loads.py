@@ -49,7 +49,8 @@ def zero(expr) -> bool:
     if THETA is not None:
         e = e.xreplace({sp.sin(THETA): 2 * _u / (1 + _u ** 2), sp.cos(THETA): (1 - _u ** 2) / (1 + _u ** 2)})
     e = sp.expand_trig(e)
-    e = e.xreplace({sp.sin(a): 2 * _t / (1 + _t ** 2), sp.cos(a): (1 - _t ** 2) / (1 + _t ** 2)})
+    e = e.xreplace({sp.sin(a): 2 * _t / (1 + _t ** 2), sp.cos(a): (1 - _t ** 2) / (1 + _t ** 2),
+                    sp.tan(a): 2 * _t / (1 - _t ** 2), sp.cot(a): (1 - _t ** 2) / (2 * _t)})
     return sp.expand(sp.numer(sp.together(e))) == 0
 
 
@@ -101,6 +102,18 @@ ok("E3 eq:F123aniso f1, f2 follow from eq:vecF", zero(F1 - paper_f1) and zero(F2
 ok("E3 eq:F123aniso f3 follows from eq:F3 with H = -F", zero(F3 - paper_f3))
 ok("E3 ... and would NOT with H = 0 (differs by F)", zero((-(kS - mu) - paper_f3) + Faniso)
    and not zero(-(kS - mu) - paper_f3))
+# eq:sifichiral: the chiral terms chi13 k1 k3 + chi23 k2 k3 (Fchiral)
+x13, x23 = sp.symbols("chi13 chi23", real=True)
+Fch = Faniso + x13 * k1 * k3 + x23 * k2 * k3
+Sc = [sp.diff(Fch, k) for k in (k1, k2, k3)]
+F1c = -sp.diff(Sc[1], s) - k3 * Sc[0] + k1 * Sc[2]
+F2c = sp.diff(Sc[0], s) - k3 * Sc[1] + k2 * Sc[2]
+F3c = -(k1 * Sc[0] + k2 * Sc[1] + k3 * Sc[2] - Fch - mu)
+ok("eq:sifichiral: extra s_i and f_i of the bend-twist coupling",
+   zero(Sc[0] - S[0] - x13 * k3) and zero(Sc[1] - S[1] - x23 * k3) and zero(Sc[2] - S[2] - x13 * k1 - x23 * k2)
+   and zero(F1c - F1 - x13 * (k1 ** 2 - k3 ** 2) + x23 * (sp.diff(k3, s) - k1 * k2))
+   and zero(F2c - F2 - x13 * (sp.diff(k3, s) + k1 * k2) - x23 * (k2 ** 2 - k3 ** 2))
+   and zero(F3c - F3 + (x13 * k1 + x23 * k2) * k3))
 T = sp.diff(S[2], s)
 E1 = (-sp.diff(S[1], s, 2) - S[0] * sp.diff(k3, s) - 2 * k3 * sp.diff(S[0], s) + sp.diff(k1 * S[2], s)
       - k2 * (k1 * S[0] + k2 * S[1] + 2 * k3 * S[2] + H - mu) + k3 ** 2 * S[1])        # eq:EL12
@@ -154,6 +167,12 @@ EL1 = -d(SS[1], 2) - 2 * kap3 * d(SS[0]) + d(K1 * SS[2]) - K2 * W + kap3 ** 2 * 
 EL2 = d(SS[0], 2) - 2 * kap3 * d(SS[1]) + d(K2 * SS[2]) + K1 * W - kap3 ** 2 * SS[0]
 ok("helix (any s3, c0, c3) is an equilibrium of eq:EL12 with that nu", zero(EL1) and zero(EL2))
 # Cylindrical reconstruction (eq:rhocyl, eq:phipzp) about F = f z_hat.
+s3_f0 = sp.solve(sp.Eq(paper_f, 0), s3)[0]
+s3_j0 = sp.solve(sp.Eq(paper_j, 0), s3)[0]
+ok("text after kIsolsISOKR: f = 0 needs s3 = tau(1 - c0/kappa), then j = (kappa - c0) csc(a)",
+   zero(s3_f0 - tau0 * (1 - c0 / kap0)) and zero(paper_j.subs(s3, s3_f0) - (kap0 - c0) / sp.sin(a)))
+ok("text after kIsolsISOKR: j = 0 needs s3 = -(kappa - c0) tan(a), then f = -(kappa - c0)/(rho cos a)",
+   zero(s3_j0 + (kap0 - c0) * sp.tan(a)) and zero(paper_f.subs(s3, s3_j0) + (kap0 - c0) / (rho * sp.cos(a))))
 ok("eq:rhocyl: f^2 rho^2 = (kappa-c0)^2 + s3^2 - j^2",
    zero(paper_f ** 2 * rho ** 2 - ((kap0 - c0) ** 2 + s3 ** 2 - paper_j ** 2)))
 ok("eq:phipzp: (f s3 - j f3)/(f^2 rho^2) = sin(alpha)/rho",

@@ -30,18 +30,22 @@ DEFAULT_STEPS = 4000
 
 
 @njit(cache=True, error_model="numpy")
-def _rk4_linear(A, B, h):
+def _rk4_linear(A, B, h, record):
     """Integrate X' = A X + B on a uniform grid; A (n, n, 2N+1), B (n, k, 2N+1) sampled at
-    nodes and midpoints.  Returns X(end) of shape (n, n + k), X(0) = [I | 0]."""
+    nodes and midpoints, X(0) = [I | 0].  Returns X(end) (n, n + k) and, with ``record``,
+    X at every node (N+1, n, n + k) (else an empty array)."""
     n = A.shape[0]
     k = B.shape[1]
     steps = (A.shape[2] - 1) // 2
+    history = np.zeros((steps + 1 if record else 0, n, n + k))
     X = np.zeros((n, n + k))
     for i in range(n):
         X[i, i] = 1.0
     Bx = np.zeros((n, n + k))
     for step in range(steps):
-        a0, am, a1 = A[:, :, 2 * step], A[:, :, 2 * step + 1], A[:, :, 2 * step + 2]
+        a0 = np.ascontiguousarray(A[:, :, 2 * step])
+        am = np.ascontiguousarray(A[:, :, 2 * step + 1])
+        a1 = np.ascontiguousarray(A[:, :, 2 * step + 2])
         Bx[:, n:] = B[:, :, 2 * step]
         k1 = a0 @ X + Bx
         Bx[:, n:] = B[:, :, 2 * step + 1]
@@ -49,8 +53,12 @@ def _rk4_linear(A, B, h):
         k3 = am @ (X + 0.5 * h * k2) + Bx
         Bx[:, n:] = B[:, :, 2 * step + 2]
         k4 = a1 @ (X + h * k3) + Bx
+        if record:
+            history[step] = X
         X = X + (h / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4)
-    return X
+    if record:
+        history[steps] = X
+    return X, history
 
 
 @dataclass(frozen=True)
@@ -61,6 +69,17 @@ class Linearization:
     singular_values: np.ndarray
     right_vectors: np.ndarray  # rows: right singular vectors, smallest last
     n_states: int
+    #: Mesh t of the variational solution and X(t) (len(t), n, n + k), when recorded.
+    t: np.ndarray | None = None
+    history: np.ndarray | None = None
+
+    def perturbation(self, direction: np.ndarray, t: np.ndarray) -> np.ndarray:
+        """delta y(t) = X(t) direction of the linearised solution for an initial
+        perturbation ``direction`` = (delta y(-1/2), delta p), on mesh t (n, len(t))."""
+        if self.history is None:
+            raise ValueError("linearize(..., record=True) is needed for perturbation()")
+        along = self.history @ direction  # (len(self.t), n)
+        return np.array([np.interp(t, self.t, along[:, i]) for i in range(self.n_states)])
 
     @property
     def smallest(self) -> float:
@@ -83,18 +102,21 @@ class Linearization:
         return self.determinant_sign * self.smallest
 
 
-def linearize(solution: Solution, steps: int = DEFAULT_STEPS) -> Linearization:
-    """Shooting matrix of the linearised BVP about ``solution``."""
+def linearize(solution: Solution, steps: int = DEFAULT_STEPS, record: bool = False) -> Linearization:
+    """Shooting matrix of the linearised BVP about ``solution`` (with ``record``, also the
+    variational solution X(t) at every step, for predictors along null directions)."""
     problem = solution.problem
     t = np.linspace(T_START, T_END, 2 * steps + 1)
     y = solution(t)
     jac_y, jac_p = problem.fun_jac(t, y, solution.p)
     h = (T_END - T_START) / steps
-    X = _rk4_linear(np.ascontiguousarray(jac_y), np.ascontiguousarray(jac_p), h)
+    X, history = _rk4_linear(np.ascontiguousarray(jac_y), np.ascontiguousarray(jac_p), h, record)
     n = problem.equations.layout.n
     full = problem.full_parameters(solution.p)
     _, ja, jb, jp = problem.evaluate_bc(y[:, 0], y[:, -1], full)
     bp = jp[:, problem.unknown_index]
     matrix = np.hstack([ja + jb @ X[:, :n], jb @ X[:, n:] + bp])
     _, sigma, vt = np.linalg.svd(matrix)
+    if record:
+        return Linearization(matrix, sigma, vt, n, t[::2], history)
     return Linearization(matrix, sigma, vt, n)

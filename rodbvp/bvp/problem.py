@@ -37,6 +37,9 @@ class BoundaryValueProblem:
     name: str = "problem"
     #: Free-text notes on the gauges this problem fixes (for the user and the docs).
     gauges: tuple[str, ...] = field(default=())
+    #: Scalar conditions a wrapper adds (1 for pseudo-arclength continuation, whose
+    #: arclength condition closes the count).
+    free_dimension: int = 0
 
     def __post_init__(self) -> None:
         names = self.parameter_names
@@ -46,7 +49,7 @@ class BoundaryValueProblem:
         for unknown in self.unknowns:
             if unknown not in names:
                 raise ProblemDefinitionError(f"{self.name}: unknown {unknown!r} is not a parameter of {names}")
-        n, k, c = self.equations.layout.n, len(self.unknowns), len(self.conditions)
+        n, k, c = self.equations.layout.n, len(self.unknowns), len(self.conditions) + self.free_dimension
         if n + k != c:
             labels = ", ".join(cond.label for cond in self.conditions)
             raise ProblemDefinitionError(
@@ -82,13 +85,12 @@ class BoundaryValueProblem:
         if unknown:
             raise ProblemDefinitionError(f"{self.name}: no parameters {sorted(unknown)}")
         return BoundaryValueProblem(self.equations, self.conditions, {**self.parameters, **values},
-                                    self.unknowns, self.name, self.gauges)
+                                    self.unknowns, self.name, self.gauges, self.free_dimension)
 
-    def with_unknowns(self, unknowns: Sequence[str], conditions: Sequence[Condition] | None = None
-                      ) -> "BoundaryValueProblem":
-        """The same problem with other unknowns (and, optionally, more or fewer conditions)."""
-        return BoundaryValueProblem(self.equations, self.conditions if conditions is None else conditions,
-                                    self.parameters, tuple(unknowns), self.name, self.gauges)
+    def with_unknowns(self, unknowns: Sequence[str], free_dimension: int = 0) -> "BoundaryValueProblem":
+        """The same problem with other unknowns, leaving ``free_dimension`` conditions to a wrapper."""
+        return BoundaryValueProblem(self.equations, self.conditions, self.parameters, tuple(unknowns),
+                                    self.name, self.gauges, free_dimension)
 
     # -- the compiled condition table --------------------------------------------
     def _build_table(self):

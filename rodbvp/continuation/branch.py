@@ -1,0 +1,110 @@
+"""Branches as data: a table of points on disk, written as they are computed.
+
+Each point is one row (branch, point, label, type, step size, continuation parameter,
+every parameter, the loads f, j, nu, energy, s3, L and amplitude measures) appended to
+``points.csv`` and flushed at once; labelled points (EP, LP, BP, UZ) also go to
+``special_points.csv``.  The solution at every point (mesh, states, parameters) is saved
+as ``solutions/b{branch}_p{point}.npz``, so any point can be reloaded to restart a
+continuation from it, as with AUTO's labels.  ``points.parquet`` is rewritten when a
+branch closes (where pyarrow is present).  A crash or Ctrl-C loses nothing already
+written.
+"""
+
+from __future__ import annotations
+
+import csv
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+
+#: Columns every row has, in this order; parameters and measures follow.
+BASE_COLUMNS = ("branch", "point", "label", "type", "step", "ds", "parameter", "value",
+                "s3", "f", "j", "nu", "energy", "L")
+#: Point types (AUTO's names; "" is a regular point).
+POINT_TYPES = ("EP", "LP", "BP", "UZ", "")
+
+
+@dataclass
+class BranchWriter:
+    """Appends rows and solutions of any number of branches to one output folder."""
+
+    folder: Path
+    columns: list[str] = field(default_factory=list)
+    _next_label: int = 1
+
+    def __post_init__(self) -> None:
+        self.folder = Path(self.folder)
+        (self.folder / "solutions").mkdir(parents=True, exist_ok=True)
+        existing = self.folder / "points.csv"
+        if existing.exists() and existing.stat().st_size:
+            frame = pd.read_csv(existing)
+            self.columns = list(frame.columns)
+            labels = frame["label"].fillna(0)
+            self._next_label = int(labels.max()) + 1 if len(labels) else 1
+
+    @property
+    def points_path(self) -> Path:
+        return self.folder / "points.csv"
+
+    @property
+    def special_path(self) -> Path:
+        return self.folder / "special_points.csv"
+
+    def solution_path(self, branch: int, point: int) -> Path:
+        return self.folder / "solutions" / f"b{branch}_p{point}.npz"
+
+    def new_label(self) -> int:
+        label = self._next_label
+        self._next_label += 1
+        return label
+
+    def _append(self, path: Path, row: dict) -> None:
+        if not self.columns:
+            self.columns = list(BASE_COLUMNS) + [k for k in row if k not in BASE_COLUMNS]
+        new = not path.exists() or path.stat().st_size == 0
+        with path.open("a", newline="") as handle:
+            writer = csv.DictWriter(handle, fieldnames=self.columns, extrasaction="ignore")
+            if new:
+                writer.writeheader()
+            writer.writerow(row)
+            handle.flush()
+
+    def write(self, row: dict, t: np.ndarray, y: np.ndarray, p: np.ndarray,
+              parameter_names: tuple[str, ...], unknowns: tuple[str, ...]) -> None:
+        """Append a point (and its solution); labelled points also to special_points.csv."""
+        np.savez(self.solution_path(row["branch"], row["point"]), t=t, y=y, p=p,
+                 parameter_names=np.array(parameter_names), unknowns=np.array(unknowns))
+        self._append(self.points_path, row)
+        if row["type"]:
+            self._append(self.special_path, row)
+
+    def close(self) -> None:
+        """Rewrite points.parquet from the CSV (where pyarrow is present)."""
+        try:
+            import pyarrow  # noqa: F401
+        except ImportError:
+            return
+        if self.points_path.exists():
+            pd.read_csv(self.points_path).to_parquet(self.folder / "points.parquet")
+
+
+def read_points(folder: Path | str) -> pd.DataFrame:
+    """Every point of every branch in an output folder."""
+    return pd.read_csv(Path(folder) / "points.csv", keep_default_na=False,
+                       dtype={"type": str}, na_values={"label": [""]})
+
+
+def read_special_points(folder: Path | str) -> pd.DataFrame:
+    """The labelled points (EP, LP, BP, UZ) of an output folder."""
+    path = Path(folder) / "special_points.csv"
+    if not path.exists():
+        return pd.DataFrame(columns=list(BASE_COLUMNS))
+    return pd.read_csv(path, keep_default_na=False, dtype={"type": str})
+
+
+def load_solution(folder: Path | str, branch: int, point: int) -> dict:
+    """Mesh, states and parameters stored for one point."""
+    data = np.load(Path(folder) / "solutions" / f"b{branch}_p{point}.npz")
+    return {key: data[key] for key in data.files}

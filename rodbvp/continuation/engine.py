@@ -1,0 +1,392 @@
+"""Keller pseudo-arclength continuation of rod equilibria, with test functions and
+branch switching.
+
+Along a branch every accepted point i carries
+
+* the tangent w_i: the null vector of the shooting matrix M_i (c x (c+1)) of the
+  linearised problem with the continuation parameter free, oriented along the branch;
+* the fold test w_i[lambda] (the parameter component of the tangent: it changes sign at
+  a fold, LP);
+* the branch-point test sign(det A_i) sigma_min(A_i) of the bordered matrix
+  A_i = [M_i; w_i^T], regular at folds and singular at branch points, where its sign
+  changes (BP, simple kernel);
+* sigma_min(A_i) itself: a minimum near zero without sign change is a symmetry-induced
+  double kernel (the isotropic straight rod, the ring), also a BP.
+
+Steps: tangent predictor u_i + ds w_i (the states predicted with the variational
+solution, y_i(t) + ds X_i(t) w_i), corrector = solve_bvp with the arclength condition
+(:mod:`rodbvp.continuation.arclength`).  A step is rejected, and ds halved, when the
+corrector fails or the tangent turns by more than ``max_turn``; ds grows after easy steps.
+Special points are located on the segment between two points by Brent's method in the
+arclength, re-solving the corrector at each trial (LP, BP, UZ to <= 1e-10 in the
+parameter; a double-kernel BP as the minimum of sigma_min).  Every point is written to
+disk as it is accepted (:mod:`rodbvp.continuation.branch`).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Callable, Sequence
+
+import numpy as np
+from scipy.optimize import brentq, minimize_scalar
+
+from rodbvp.bvp.linearized import DEFAULT_STEPS, linearize
+from rodbvp.bvp.problem import T_END, T_START, BoundaryValueProblem
+from rodbvp.bvp.solve import DEFAULT_MAX_NODES, Solution, solve
+from rodbvp.continuation.arclength import ArclengthProblem, continuation_problem, point_vector
+from rodbvp.continuation.branch import BranchWriter
+
+#: Points of the grid on which amplitude measures compare shapes.
+AMPLITUDE_POINTS = 201
+#: Brent's tolerance in the arclength when locating special points (relative to ds).
+LOCATE_XTOL = 1e-12
+#: sigma_min(A) below this fraction of its largest value on the branch at a located
+#: minimum makes a (double-kernel) branch point.
+DOUBLE_KERNEL_RATIO = 1e-6
+#: A local minimum of sigma_min(A) is examined when it is below this fraction of the
+#: neighbouring values (a dip, not a plateau).
+DIP_RATIO = 0.5
+
+
+class ContinuationError(RuntimeError):
+    """A continuation that could not start (the first point does not converge)."""
+
+
+@dataclass
+class ContinuationSettings:
+    """Step control, stop conditions, detection switches (defaults suit unit-size rods)."""
+
+    ds: float = 0.05
+    ds_min: float = 1e-5
+    ds_max: float = 0.5
+    max_steps: int = 100
+    bounds: tuple[float, float] = (-np.inf, np.inf)
+    tol: float = 1e-8
+    max_nodes: int = DEFAULT_MAX_NODES
+    grow: float = 1.5
+    shrink: float = 0.5
+    #: corrector iterations (solve_bvp's niter) at or below which ds grows
+    easy_iterations: int = 2
+    #: largest angle (rad) between consecutive tangents of an accepted step
+    max_turn: float = 0.5
+    detect_folds: bool = True
+    detect_branch_points: bool = True
+    detect_double_kernels: bool = True
+    variational_steps: int = DEFAULT_STEPS
+    #: user events: name -> scalar measure of a solution; zeros are labelled UZ
+    events: dict[str, Callable[[Solution], float]] = field(default_factory=dict)
+    #: user stop predicates: a point for which one returns True ends the branch (EP)
+    stop_when: Sequence[Callable[[Solution], bool]] = ()
+
+
+@dataclass
+class Point:
+    """An accepted (or located) point of a branch."""
+
+    solution: Solution
+    tangent: np.ndarray
+    bp_test: float
+    sigma: float
+    sigma_max: float
+    ds: float = 0.0
+    type: str = ""
+    label: int | None = None
+    kernel_dimension: int = 0
+    events: dict[str, float] = field(default_factory=dict)
+    linearization: object = None
+
+    @property
+    def u(self) -> np.ndarray:
+        return point_vector(self.solution.y, self.solution.p)
+
+    @property
+    def parameter(self) -> float:
+        return float(self.solution.p[-1])
+
+
+@dataclass
+class Branch:
+    """The points of one branch; ``origin`` = (branch id, label) it was switched from."""
+
+    id: int
+    parameter: str
+    points: list[Point] = field(default_factory=list)
+    origin: tuple[int, int] | None = None
+    stop_reason: str = ""
+
+    @property
+    def special_points(self) -> list[Point]:
+        return [pt for pt in self.points if pt.type]
+
+    def of_type(self, kind: str) -> list[Point]:
+        return [pt for pt in self.points if pt.type == kind]
+
+
+class Continuation:
+    """Pseudo-arclength continuation of ``problem`` in its held parameter ``parameter``."""
+
+    def __init__(self, problem: BoundaryValueProblem, parameter: str,
+                 settings: ContinuationSettings | None = None, writer: BranchWriter | None = None,
+                 progress: bool = False) -> None:
+        self.problem = problem
+        self.parameter = parameter
+        self.settings = settings or ContinuationSettings()
+        self.extended = continuation_problem(problem, parameter)
+        self.writer = writer
+        self.progress = progress
+        self._branch_count = 0
+        self._reference_core: np.ndarray | None = None
+
+    # -- points ----------------------------------------------------------------
+    def _solve(self, reference: np.ndarray, direction: np.ndarray, ds: float, guess) -> Solution:
+        problem = ArclengthProblem(self.extended, reference, direction, ds)
+        solution = solve(problem, guess, tol=self.settings.tol, max_nodes=self.settings.max_nodes)
+        return self._as_extended(solution)
+
+    def _as_extended(self, solution: Solution) -> Solution:
+        out = Solution(self.extended, solution.t, solution.y, solution.p, solution.status,
+                       solution.message, solution.niter, solution.diagnostics,
+                       solution.converged, solution.failure)
+        return out
+
+    def _analyse(self, solution: Solution, previous_tangent: np.ndarray | None,
+                 orientation: float = 1.0) -> Point:
+        """Tangent, test functions and the recorded variational solution at a point."""
+        lin = linearize(solution, steps=self.settings.variational_steps, record=True)
+        tangent = lin.null_vectors(1)[:, 0]
+        if previous_tangent is not None:
+            tangent = tangent * np.sign(tangent @ previous_tangent or 1.0)
+        else:
+            tangent = tangent * orientation * np.sign(tangent[-1] or 1.0)
+        bordered = np.vstack([lin.matrix, tangent])
+        sign, _ = np.linalg.slogdet(bordered)
+        sigma = np.linalg.svd(bordered, compute_uv=False)
+        events = {name: float(fn(solution)) for name, fn in self.settings.events.items()}
+        return Point(solution, tangent, float(sign * sigma[-1]), float(sigma[-1]), float(sigma[0]),
+                     events=events, linearization=lin)
+
+    def _predict(self, point: Point, direction: np.ndarray, ds: float):
+        sol = point.solution
+        y = sol.y + ds * point.linearization.perturbation(direction, sol.t)
+        p = sol.p + ds * direction[sol.y.shape[0]:]
+        return sol.t, y, p
+
+    def _corrected(self, origin: Point, direction: np.ndarray, ds: float) -> Solution:
+        return self._solve(origin.u, direction, ds, self._predict(origin, direction, ds))
+
+    # -- rows ------------------------------------------------------------------
+    def _amplitudes(self, solution: Solution) -> dict[str, float]:
+        layout = self.problem.equations.layout
+        t = np.linspace(T_START, T_END, AMPLITUDE_POINTS)
+        core = layout.core(solution(t))[:3]
+        if self._reference_core is None:
+            self._reference_core = core
+        out = {"amplitude": float(np.abs(core - self._reference_core).max())}
+        ends = solution(np.array([T_START, T_END]))
+        if layout.frame:
+            for name in ("X", "Y", "Z"):
+                out[f"end_{name}"] = float(ends[layout.row(name), 1])
+        if layout.planar:
+            out["end_rotation"] = float(ends[layout.row("psi"), 0])
+            out["end_x"] = float(ends[layout.row("x"), 1])
+            out["end_z"] = float(ends[layout.row("z"), 1])
+        if layout.cylindrical:
+            rho = self.problem.equations.cylindrical_radius(solution(t), solution.nu)
+            out["rho_range"] = float(rho.max() - rho.min())
+        return out
+
+    def _record(self, branch: Branch, point: Point, step: int) -> None:
+        branch.points.append(point)
+        if self.writer is None:
+            return
+        sol = point.solution
+        row = {"branch": branch.id, "point": len(branch.points) - 1, "label": point.label or "",
+               "type": point.type, "step": step, "ds": point.ds, "parameter": self.parameter,
+               "value": point.parameter, **sol.loads(), **sol.parameters,
+               **self._amplitudes(sol), "bp_test": point.bp_test, "sigma_min": point.sigma,
+               "lp_test": float(point.tangent[-1]), "kernel_dimension": point.kernel_dimension,
+               **point.events}
+        self.writer.write(row, sol.t, sol.y, sol.p, self.extended.parameter_names, self.extended.unknowns)
+
+    def _label(self, point: Point, kind: str) -> Point:
+        point.type = kind
+        point.label = self.writer.new_label() if self.writer else None
+        return point
+
+    # -- locating special points -------------------------------------------------
+    def _locate_root(self, origin: Point, ds: float, measure: Callable[[Point], float]) -> Point:
+        cache: dict[float, Point] = {}
+
+        def at(delta: float) -> float:
+            solution = self._corrected(origin, origin.tangent, delta)
+            if not solution.converged:
+                raise RuntimeError(solution.failure)
+            cache[delta] = self._analyse(solution, origin.tangent)
+            return measure(cache[delta])
+
+        delta = brentq(at, 0.0, ds, xtol=LOCATE_XTOL * max(ds, 1.0), rtol=4 * np.finfo(float).eps)
+        point = cache.get(delta) or self._analyse(self._corrected(origin, origin.tangent, delta), origin.tangent)
+        point.ds = delta
+        return point
+
+    def _locate_minimum(self, origin: Point, span: float) -> Point:
+        cache: dict[float, Point] = {}
+
+        def at(delta: float) -> float:
+            solution = self._corrected(origin, origin.tangent, delta)
+            if not solution.converged:
+                return np.inf
+            cache[delta] = self._analyse(solution, origin.tangent)
+            return cache[delta].sigma
+
+        grid = np.linspace(0.0, span, 5)[1:-1]
+        values = [at(d) for d in grid]
+        best = int(np.argmin(values))
+        bracket = (0.0, grid[best], span) if best == 1 else (grid[max(best - 1, 0)], grid[best], grid[min(best + 1, 2)])
+        result = minimize_scalar(at, bracket=bracket, method="brent", tol=LOCATE_XTOL)
+        delta = float(result.x)
+        point = cache.get(delta) or self._analyse(self._corrected(origin, origin.tangent, delta), origin.tangent)
+        point.ds = delta
+        return point
+
+    def _special_points_between(self, branch: Branch, previous: Point, new: Point, ds: float) -> list[Point]:
+        found: list[Point] = []
+        s = self.settings
+        if s.detect_folds and previous.tangent[-1] * new.tangent[-1] < 0:
+            found.append(self._label(self._locate_root(previous, ds, lambda pt: pt.tangent[-1]), "LP"))
+        if s.detect_branch_points and previous.bp_test * new.bp_test < 0:
+            point = self._locate_root(previous, ds, lambda pt: pt.bp_test)
+            point.kernel_dimension = 1
+            found.append(self._label(point, "BP"))
+        for name in s.events:
+            if previous.events[name] * new.events[name] < 0:
+                found.append(self._label(self._locate_root(previous, ds, lambda pt, n=name: pt.events[n]), "UZ"))
+        if s.detect_double_kernels and len(branch.points) >= 2:
+            before = branch.points[-2]
+            if (previous.sigma < DIP_RATIO * before.sigma and previous.sigma < DIP_RATIO * new.sigma
+                    and previous.bp_test * new.bp_test > 0 and before.bp_test * previous.bp_test > 0):
+                span = float(before.tangent @ (new.u - before.u))
+                point = self._locate_minimum(before, span)
+                if point.sigma < DOUBLE_KERNEL_RATIO * point.sigma_max:
+                    lin = point.linearization
+                    sigma = np.linalg.svd(np.vstack([lin.matrix, point.tangent]), compute_uv=False)
+                    point.kernel_dimension = int(np.sum(sigma < DOUBLE_KERNEL_RATIO * sigma[0]))
+                    found.append(self._label(point, "BP"))
+        return sorted(found, key=lambda pt: float(previous.tangent @ (pt.u - previous.u)))
+
+    # -- running a branch --------------------------------------------------------
+    def start_point(self, guess) -> Solution:
+        """Solve the held problem at the start and return it as an extended solution."""
+        solution = solve(self.problem, guess, tol=self.settings.tol, max_nodes=self.settings.max_nodes)
+        if not solution.converged:
+            raise ContinuationError(f"the first point does not converge: {solution.failure}")
+        value = self.problem.parameters[self.parameter]
+        return Solution(self.extended, solution.t, solution.y, np.append(solution.p, value),
+                        diagnostics=solution.diagnostics)
+
+    def run(self, start: Solution, direction: float = 1.0, initial_tangent: np.ndarray | None = None,
+            origin: tuple[int, int] | None = None, branch_id: int | None = None) -> Branch:
+        """Continue from ``start`` (an extended solution) in the sense ``direction`` of the
+        parameter, or along ``initial_tangent`` (branch switching)."""
+        branch = Branch(self._next_branch_id() if branch_id is None else branch_id, self.parameter, origin=origin)
+        self._reference_core = None
+        first = self._analyse(start, initial_tangent, orientation=direction)
+        if initial_tangent is not None:
+            first.tangent = initial_tangent / np.linalg.norm(initial_tangent)
+        self._record(branch, self._label(first, "EP"), 0)
+        current, ds, step = first, self.settings.ds, 0
+        s = self.settings
+        bar = _progress(s.max_steps, f"branch {branch.id}") if self.progress else None
+        try:
+            while step < s.max_steps:
+                solution = self._corrected(current, current.tangent, ds)
+                new = self._analyse(solution, current.tangent) if solution.converged else None
+                turned = new is not None and float(new.tangent @ current.tangent) < np.cos(s.max_turn)
+                if new is None or turned:
+                    ds *= s.shrink
+                    if ds < s.ds_min:
+                        branch.stop_reason = (f"step size below ds_min = {s.ds_min:g} at "
+                                              f"{self.parameter} = {current.parameter:.10g}: "
+                                              + (solution.failure or "the tangent turns too fast"))
+                        break
+                    continue
+                step += 1
+                new.ds = ds
+                for special in self._special_points_between(branch, current, new, ds):
+                    self._record(branch, special, step)
+                lo, hi = s.bounds
+                if not lo <= new.parameter <= hi:
+                    bound = hi if new.parameter > hi else lo
+                    end = self._locate_root(current, ds, lambda pt: pt.parameter - bound)
+                    self._record(branch, self._label(end, "EP"), step)
+                    branch.stop_reason = f"{self.parameter} reached the bound {bound:g}"
+                    break
+                if any(stop(new.solution) for stop in s.stop_when):
+                    self._record(branch, self._label(new, "EP"), step)
+                    branch.stop_reason = "a stop condition holds"
+                    break
+                self._record(branch, new, step)
+                current = new
+                if bar is not None:
+                    bar.update(1)
+                    bar.set_postfix({self.parameter: f"{current.parameter:.6g}", "ds": f"{ds:.3g}"})
+                if solution.niter <= s.easy_iterations:
+                    ds = min(ds * s.grow, s.ds_max)
+            else:
+                branch.stop_reason = f"max_steps = {s.max_steps} reached"
+                self._label(current, "EP")
+                self._rewrite_last_as_endpoint(branch, step)
+        finally:
+            if bar is not None:
+                bar.close()
+            if self.writer is not None:
+                self.writer.close()
+        return branch
+
+    def _rewrite_last_as_endpoint(self, branch: Branch, step: int) -> None:
+        """The last regular point of a branch that ran out of steps becomes its EP (a
+        duplicate row labelled EP, so the table stays append-only)."""
+        last = branch.points.pop()
+        self._record(branch, last, step)
+
+    def _next_branch_id(self) -> int:
+        self._branch_count += 1
+        return self._branch_count
+
+    # -- branch switching --------------------------------------------------------
+    def switch(self, branch: Branch, point: Point, senses: Sequence[float] = (1.0, -1.0)) -> list[Branch]:
+        """Continue the bifurcated branch(es) at the branch point ``point`` of ``branch``.
+
+        The kernel of the shooting matrix at a BP contains the branch tangent; its part
+        transverse to the tangent is the direction of the new branch.  For a double kernel
+        (rotational symmetry) the transverse part is two-dimensional and both directions
+        are copies of each other under the symmetry: we switch along the first.  Each
+        sense in ``senses`` starts one new branch.
+        """
+        lin = point.linearization
+        index = branch.points.index(point)
+        neighbours = [pt for pt in branch.points[max(index - 1, 0):index + 2] if pt is not point]
+        tangent = neighbours[-1].u - neighbours[0].u
+        tangent /= np.linalg.norm(tangent)
+        kernel = lin.null_vectors(1 + max(point.kernel_dimension, 1))
+        transverse = kernel - np.outer(tangent, tangent @ kernel)
+        u, _, _ = np.linalg.svd(transverse, full_matrices=False)
+        normal = u[:, 0]
+        branches = []
+        for sense in senses:
+            direction = sense * normal
+            solution = self._corrected(point, direction, self.settings.ds)
+            if not solution.converged:
+                continue
+            start = Solution(self.extended, point.solution.t, point.solution.y, point.solution.p,
+                             diagnostics=point.solution.diagnostics)
+            new_branch = self.run(start, initial_tangent=direction, origin=(branch.id, point.label))
+            branches.append(new_branch)
+        return branches
+
+
+def _progress(total: int, description: str):
+    from tqdm.auto import tqdm
+
+    return tqdm(total=total, desc=description, leave=False)
