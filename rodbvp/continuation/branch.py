@@ -37,12 +37,13 @@ class BranchWriter:
     def __post_init__(self) -> None:
         self.folder = Path(self.folder)
         (self.folder / "solutions").mkdir(parents=True, exist_ok=True)
-        existing = self.folder / "points.csv"
-        if existing.exists() and existing.stat().st_size:
-            frame = pd.read_csv(existing)
-            self.columns = list(frame.columns)
-            labels = frame["label"].fillna(0)
-            self._next_label = int(labels.max()) + 1 if len(labels) else 1
+        if self.points_path.exists() and self.points_path.stat().st_size:
+            self.columns = list(pd.read_csv(self.points_path, nrows=0).columns)
+        for path in (self.points_path, self.special_path):
+            if path.exists() and path.stat().st_size:
+                labels = pd.read_csv(path, usecols=["label"])["label"].dropna()
+                if len(labels):
+                    self._next_label = max(self._next_label, int(labels.max()) + 1)
 
     @property
     def points_path(self) -> Path:
@@ -79,6 +80,10 @@ class BranchWriter:
         self._append(self.points_path, row)
         if row["type"]:
             self._append(self.special_path, row)
+
+    def mark(self, row: dict) -> None:
+        """A labelled row for special_points.csv only (a point already in points.csv)."""
+        self._append(self.special_path, row)
 
     def close(self) -> None:
         """Rewrite points.parquet from the CSV (where pyarrow is present)."""

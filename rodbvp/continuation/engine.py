@@ -44,9 +44,17 @@ LOCATE_XTOL = 1e-12
 #: sigma_min(A) below this fraction of its largest value on the branch at a located
 #: minimum makes a (double-kernel) branch point.
 DOUBLE_KERNEL_RATIO = 1e-6
-#: A local minimum of sigma_min(A) is examined when it is below this fraction of the
-#: neighbouring values (a dip, not a plateau).
-DIP_RATIO = 0.5
+#: A local minimum of sigma_min(A) along the branch is examined (located precisely) when
+#: it is below this fraction of sigma_max(A) there: a dip towards a singular point.
+DIP_SCREEN = 1e-2
+#: A corrector may grow the mesh by at most this factor before the step is rejected.
+MESH_GROWTH_LIMIT = 2
+#: Growth of the collocation residual when the mesh is halved (third order), and the
+#: fraction of the tolerance the coarsened residual may reach.
+COARSENING_GAIN = 8.0
+COARSENING_SAFETY = 0.5
+#: Interior samples of sigma_min that bracket its minimum before Brent refines it.
+MINIMUM_SAMPLES = 7
 
 
 class ContinuationError(RuntimeError):
@@ -80,7 +88,7 @@ class ContinuationSettings:
     stop_when: Sequence[Callable[[Solution], bool]] = ()
 
 
-@dataclass
+@dataclass(eq=False)
 class Point:
     """An accepted (or located) point of a branch."""
 
@@ -114,6 +122,8 @@ class Branch:
     points: list[Point] = field(default_factory=list)
     origin: tuple[int, int] | None = None
     stop_reason: str = ""
+    #: index on disk of points[0] (non-zero for a resumed branch)
+    offset: int = 0
 
     @property
     def special_points(self) -> list[Point]:
@@ -137,11 +147,20 @@ class Continuation:
         self.progress = progress
         self._branch_count = 0
         self._reference_core: np.ndarray | None = None
+        self._base_nodes = 0
+        self._weights = np.ones(0)
 
     # -- points ----------------------------------------------------------------
-    def _solve(self, reference: np.ndarray, direction: np.ndarray, ds: float, guess) -> Solution:
-        problem = ArclengthProblem(self.extended, reference, direction, ds)
-        solution = solve(problem, guess, tol=self.settings.tol, max_nodes=self.settings.max_nodes)
+    def _solve(self, reference: np.ndarray, direction: np.ndarray, ds: float, guess,
+               careful: bool = False) -> Solution:
+        """Corrector: the arclength condition (W t).(W (u - u_ref)) = ds for the scaled
+        unit direction t = ``direction``."""
+        problem = ArclengthProblem(self.extended, reference, self._weights * direction, ds)
+        # a corrector that needs many more nodes than its predictor has gone astray (the
+        # predictor was too far): fail it, so that the step is retried shorter
+        nodes = self.settings.max_nodes if careful else min(self.settings.max_nodes,
+                                                             MESH_GROWTH_LIMIT * len(guess[0]))
+        solution = solve(problem, guess, tol=self.settings.tol, max_nodes=nodes)
         return self._as_extended(solution)
 
     def _as_extended(self, solution: Solution) -> Solution:
@@ -154,26 +173,52 @@ class Continuation:
                  orientation: float = 1.0) -> Point:
         """Tangent, test functions and the recorded variational solution at a point."""
         lin = linearize(solution, steps=self.settings.variational_steps, record=True)
-        tangent = lin.null_vectors(1)[:, 0]
+        scaled = lin.matrix / self._weights  # the shooting matrix in v = W u
+        _, _, vt = np.linalg.svd(scaled)
+        tangent = vt[-1]
         if previous_tangent is not None:
             tangent = tangent * np.sign(tangent @ previous_tangent or 1.0)
         else:
             tangent = tangent * orientation * np.sign(tangent[-1] or 1.0)
-        bordered = np.vstack([lin.matrix, tangent])
+        bordered = np.vstack([scaled, tangent])
         sign, _ = np.linalg.slogdet(bordered)
         sigma = np.linalg.svd(bordered, compute_uv=False)
         events = {name: float(fn(solution)) for name, fn in self.settings.events.items()}
         return Point(solution, tangent, float(sign * sigma[-1]), float(sigma[-1]), float(sigma[0]),
                      events=events, linearization=lin)
 
-    def _predict(self, point: Point, direction: np.ndarray, ds: float):
-        sol = point.solution
-        y = sol.y + ds * point.linearization.perturbation(direction, sol.t)
-        p = sol.p + ds * direction[sol.y.shape[0]:]
-        return sol.t, y, p
+    def _mesh(self, solution: Solution) -> np.ndarray:
+        """The solution's mesh, coarsened by halves while the residual leaves room.
 
-    def _corrected(self, origin: Point, direction: np.ndarray, ds: float) -> Solution:
-        return self._solve(origin.u, direction, ds, self._predict(origin, direction, ds))
+        solve_bvp only ever adds nodes; after a hard step the mesh would stay dense for
+        the rest of the branch.  Halving the nodes multiplies the collocation residual by
+        about 2^3, so a mesh is halved while 8^k times the residual stays below the
+        tolerance and more than the problem's initial nodes remain.
+        """
+        t = solution.t
+        residual = solution.diagnostics.get("ode_residual", np.inf)
+        while t.size > 2 * self._base_nodes and residual * COARSENING_GAIN < COARSENING_SAFETY * self.settings.tol:
+            t = np.append(t[:-1:2], t[-1])
+            residual *= COARSENING_GAIN
+        return t
+
+    def _predict(self, point: Point, direction: np.ndarray, ds: float, careful: bool = False):
+        """u + ds W^-1 t, with the states predicted by the variational solution."""
+        sol = point.solution
+        t = sol.t if careful else self._mesh(sol)
+        step = direction / self._weights
+        y = sol(t) + ds * point.linearization.perturbation(step, t)
+        p = sol.p + ds * step[sol.y.shape[0]:]
+        return t, y, p
+
+    def _scaled(self, u: np.ndarray) -> np.ndarray:
+        """v = W u: the coordinates in which arclength and tangents are measured."""
+        return self._weights * u
+
+    def _corrected(self, origin: Point, direction: np.ndarray, ds: float, careful: bool = False) -> Solution:
+        """The corrector from ``origin`` along ``direction``; ``careful`` (used when locating
+        special points) keeps the full mesh and lets solve_bvp refine without limit."""
+        return self._solve(origin.u, direction, ds, self._predict(origin, direction, ds, careful), careful)
 
     # -- rows ------------------------------------------------------------------
     def _amplitudes(self, solution: Solution) -> dict[str, float]:
@@ -196,18 +241,29 @@ class Continuation:
             out["rho_range"] = float(rho.max() - rho.min())
         return out
 
+    def _row(self, branch: Branch, point: Point, step: int, index: int) -> dict:
+        sol = point.solution
+        return {"branch": branch.id, "point": index, "label": point.label or "",
+                "type": point.type, "step": step, "ds": point.ds, "parameter": self.parameter,
+                "value": point.parameter, **sol.loads(), **sol.parameters,
+                **self._amplitudes(sol), "bp_test": point.bp_test, "sigma_min": point.sigma,
+                "lp_test": float(point.tangent[-1]), "kernel_dimension": point.kernel_dimension,
+                **point.events}
+
     def _record(self, branch: Branch, point: Point, step: int) -> None:
         branch.points.append(point)
         if self.writer is None:
             return
         sol = point.solution
-        row = {"branch": branch.id, "point": len(branch.points) - 1, "label": point.label or "",
-               "type": point.type, "step": step, "ds": point.ds, "parameter": self.parameter,
-               "value": point.parameter, **sol.loads(), **sol.parameters,
-               **self._amplitudes(sol), "bp_test": point.bp_test, "sigma_min": point.sigma,
-               "lp_test": float(point.tangent[-1]), "kernel_dimension": point.kernel_dimension,
-               **point.events}
+        row = self._row(branch, point, step, branch.offset + len(branch.points) - 1)
         self.writer.write(row, sol.t, sol.y, sol.p, self.extended.parameter_names, self.extended.unknowns)
+
+    def _mark_endpoint(self, branch: Branch, step: int) -> None:
+        """Label the last stored point EP (its row in points.csv stays as written; the
+        labelled copy goes to special_points.csv)."""
+        point = self._label(branch.points[-1], "EP")
+        if self.writer is not None:
+            self.writer.mark(self._row(branch, point, step, branch.offset + len(branch.points) - 1))
 
     def _label(self, point: Point, kind: str) -> Point:
         point.type = kind
@@ -219,14 +275,14 @@ class Continuation:
         cache: dict[float, Point] = {}
 
         def at(delta: float) -> float:
-            solution = self._corrected(origin, origin.tangent, delta)
+            solution = self._corrected(origin, origin.tangent, delta, careful=True)
             if not solution.converged:
                 raise RuntimeError(solution.failure)
             cache[delta] = self._analyse(solution, origin.tangent)
             return measure(cache[delta])
 
         delta = brentq(at, 0.0, ds, xtol=LOCATE_XTOL * max(ds, 1.0), rtol=4 * np.finfo(float).eps)
-        point = cache.get(delta) or self._analyse(self._corrected(origin, origin.tangent, delta), origin.tangent)
+        point = cache.get(delta) or self._analyse(self._corrected(origin, origin.tangent, delta, careful=True), origin.tangent)
         point.ds = delta
         return point
 
@@ -234,19 +290,19 @@ class Continuation:
         cache: dict[float, Point] = {}
 
         def at(delta: float) -> float:
-            solution = self._corrected(origin, origin.tangent, delta)
+            solution = self._corrected(origin, origin.tangent, delta, careful=True)
             if not solution.converged:
                 return np.inf
             cache[delta] = self._analyse(solution, origin.tangent)
             return cache[delta].sigma
 
-        grid = np.linspace(0.0, span, 5)[1:-1]
-        values = [at(d) for d in grid]
-        best = int(np.argmin(values))
-        bracket = (0.0, grid[best], span) if best == 1 else (grid[max(best - 1, 0)], grid[best], grid[min(best + 1, 2)])
-        result = minimize_scalar(at, bracket=bracket, method="brent", tol=LOCATE_XTOL)
+        grid = np.linspace(0.0, span, MINIMUM_SAMPLES + 2)
+        values = [origin.sigma] + [at(d) for d in grid[1:-1]] + [np.inf]
+        best = int(np.clip(np.argmin(values), 1, MINIMUM_SAMPLES))
+        result = minimize_scalar(at, bracket=(grid[best - 1], grid[best], grid[best + 1]),
+                                 method="brent", tol=LOCATE_XTOL)
         delta = float(result.x)
-        point = cache.get(delta) or self._analyse(self._corrected(origin, origin.tangent, delta), origin.tangent)
+        point = cache.get(delta) or self._analyse(self._corrected(origin, origin.tangent, delta, careful=True), origin.tangent)
         point.ds = delta
         return point
 
@@ -264,16 +320,18 @@ class Continuation:
                 found.append(self._label(self._locate_root(previous, ds, lambda pt, n=name: pt.events[n]), "UZ"))
         if s.detect_double_kernels and len(branch.points) >= 2:
             before = branch.points[-2]
-            if (previous.sigma < DIP_RATIO * before.sigma and previous.sigma < DIP_RATIO * new.sigma
+            if (previous.sigma < before.sigma and previous.sigma < new.sigma
+                    and previous.sigma < DIP_SCREEN * previous.sigma_max
                     and previous.bp_test * new.bp_test > 0 and before.bp_test * previous.bp_test > 0):
-                span = float(before.tangent @ (new.u - before.u))
+                span = float(before.tangent @ self._scaled(new.u - before.u))
                 point = self._locate_minimum(before, span)
                 if point.sigma < DOUBLE_KERNEL_RATIO * point.sigma_max:
                     lin = point.linearization
-                    sigma = np.linalg.svd(np.vstack([lin.matrix, point.tangent]), compute_uv=False)
+                    sigma = np.linalg.svd(np.vstack([lin.matrix / self._weights, point.tangent]),
+                                          compute_uv=False)
                     point.kernel_dimension = int(np.sum(sigma < DOUBLE_KERNEL_RATIO * sigma[0]))
                     found.append(self._label(point, "BP"))
-        return sorted(found, key=lambda pt: float(previous.tangent @ (pt.u - previous.u)))
+        return sorted(found, key=lambda pt: float(previous.tangent @ self._scaled(pt.u - previous.u)))
 
     # -- running a branch --------------------------------------------------------
     def start_point(self, guess) -> Solution:
@@ -290,16 +348,51 @@ class Continuation:
         """Continue from ``start`` (an extended solution) in the sense ``direction`` of the
         parameter, or along ``initial_tangent`` (branch switching)."""
         branch = Branch(self._next_branch_id() if branch_id is None else branch_id, self.parameter, origin=origin)
-        self._reference_core = None
+        self._set_scales(start, keep=initial_tangent is not None)
         first = self._analyse(start, initial_tangent, orientation=direction)
         if initial_tangent is not None:
             first.tangent = initial_tangent / np.linalg.norm(initial_tangent)
         self._record(branch, self._label(first, "EP"), 0)
-        current, ds, step = first, self.settings.ds, 0
+        return self._continue(branch, first, step=0, switched=initial_tangent is not None)
+
+    def resume(self, folder, branch_id: int | None = None) -> Branch:
+        """Restart the last (or the given) branch stored in ``folder`` from its last point,
+        in the direction it was going, appending to the same tables."""
+        from rodbvp.continuation.branch import load_solution, read_points
+
+        rows = read_points(folder)
+        branch_id = int(rows["branch"].max()) if branch_id is None else branch_id
+        rows = rows[rows["branch"] == branch_id].sort_values("point")
+        if len(rows) < 2:
+            raise ContinuationError(f"branch {branch_id} in {folder} has fewer than two points to resume from")
+        stored = [load_solution(folder, branch_id, int(i)) for i in (rows["point"].iloc[0],
+                                                                      rows["point"].iloc[-2], rows["point"].iloc[-1])]
+        first, before, last = (Solution(self.extended, d["t"], d["y"], d["p"]) for d in stored)
+        self._set_scales(first, keep=False)
+        hint = self._scaled(point_vector(last.y, last.p) - point_vector(before.y, before.p))
+        branch = Branch(branch_id, self.parameter, offset=int(rows["point"].iloc[-1]) + 1)
+        self._branch_count = max(self._branch_count, branch_id)
+        current = self._analyse(last, hint)
+        current.ds = float(rows["ds"].iloc[-1])
+        return self._continue(branch, current, step=int(rows["step"].iloc[-1]), switched=False)
+
+    def _set_scales(self, start: Solution, keep: bool) -> None:
+        self._reference_core = None
+        self._base_nodes = start.t.size
+        if not keep or self._weights.size == 0:
+            # scale each coordinate of u by the size of its state along the first solution
+            # (at least 1), so that no state dominates the arclength (switched branches
+            # keep their parent's scales)
+            size = np.concatenate([np.abs(start.y).max(axis=1), np.abs(start.p)])
+            self._weights = 1.0 / np.maximum(size, 1.0)
+
+    def _continue(self, branch: Branch, current: Point, step: int, switched: bool) -> Branch:
         s = self.settings
+        ds = current.ds or s.ds
+        last_step = step + s.max_steps
         bar = _progress(s.max_steps, f"branch {branch.id}") if self.progress else None
         try:
-            while step < s.max_steps:
+            while step < last_step:
                 solution = self._corrected(current, current.tangent, ds)
                 new = self._analyse(solution, current.tangent) if solution.converged else None
                 turned = new is not None and float(new.tangent @ current.tangent) < np.cos(s.max_turn)
@@ -309,12 +402,17 @@ class Continuation:
                         branch.stop_reason = (f"step size below ds_min = {s.ds_min:g} at "
                                               f"{self.parameter} = {current.parameter:.10g}: "
                                               + (solution.failure or "the tangent turns too fast"))
+                        if branch.points:
+                            self._mark_endpoint(branch, step)
                         break
                     continue
                 step += 1
                 new.ds = ds
-                for special in self._special_points_between(branch, current, new, ds):
-                    self._record(branch, special, step)
+                # the first segment of a switched branch starts at the singular BP itself:
+                # its test functions are not defined there
+                if not (switched and len(branch.points) == 1):
+                    for special in self._special_points_between(branch, current, new, ds):
+                        self._record(branch, special, step)
                 lo, hi = s.bounds
                 if not lo <= new.parameter <= hi:
                     bound = hi if new.parameter > hi else lo
@@ -335,20 +433,14 @@ class Continuation:
                     ds = min(ds * s.grow, s.ds_max)
             else:
                 branch.stop_reason = f"max_steps = {s.max_steps} reached"
-                self._label(current, "EP")
-                self._rewrite_last_as_endpoint(branch, step)
+                if branch.points:
+                    self._mark_endpoint(branch, step)
         finally:
             if bar is not None:
                 bar.close()
             if self.writer is not None:
                 self.writer.close()
         return branch
-
-    def _rewrite_last_as_endpoint(self, branch: Branch, step: int) -> None:
-        """The last regular point of a branch that ran out of steps becomes its EP (a
-        duplicate row labelled EP, so the table stays append-only)."""
-        last = branch.points.pop()
-        self._record(branch, last, step)
 
     def _next_branch_id(self) -> int:
         self._branch_count += 1
@@ -365,18 +457,23 @@ class Continuation:
         sense in ``senses`` starts one new branch.
         """
         lin = point.linearization
-        index = branch.points.index(point)
+        index = next(i for i, pt in enumerate(branch.points) if pt is point)
         neighbours = [pt for pt in branch.points[max(index - 1, 0):index + 2] if pt is not point]
-        tangent = neighbours[-1].u - neighbours[0].u
+        tangent = self._scaled(neighbours[-1].u - neighbours[0].u)
         tangent /= np.linalg.norm(tangent)
-        kernel = lin.null_vectors(1 + max(point.kernel_dimension, 1))
+        _, _, vt = np.linalg.svd(lin.matrix / self._weights)
+        kernel = vt[-(1 + max(point.kernel_dimension, 1)):].T
         transverse = kernel - np.outer(tangent, tangent @ kernel)
         u, _, _ = np.linalg.svd(transverse, full_matrices=False)
         normal = u[:, 0]
         branches = []
         for sense in senses:
             direction = sense * normal
-            solution = self._corrected(point, direction, self.settings.ds)
+            ds = self.settings.ds
+            solution = self._corrected(point, direction, ds)
+            while not solution.converged and ds >= self.settings.ds_min:
+                ds *= self.settings.shrink
+                solution = self._corrected(point, direction, ds)
             if not solution.converged:
                 continue
             start = Solution(self.extended, point.solution.t, point.solution.y, point.solution.p,

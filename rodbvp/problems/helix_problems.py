@@ -117,3 +117,49 @@ def clamped_helix(helix: Helix, length: float | None = None, nodes: int = 101):
 def pinned_helix(helix: Helix, length: float | None = None, nodes: int = 101):
     """Both ends pinned at the helix's end positions under the helix's end couples."""
     return _frame_problem(helix, length, nodes, "pinned")
+
+
+def _left_multiply(a: np.ndarray, q: np.ndarray) -> np.ndarray:
+    """a (x) q for one quaternion a and quaternions q (4, m)."""
+    a0, a1, a2, a3 = a
+    return np.array([
+        a0 * q[0] - a1 * q[1] - a2 * q[2] - a3 * q[3],
+        a0 * q[1] + a1 * q[0] + a2 * q[3] - a3 * q[2],
+        a0 * q[2] - a1 * q[3] + a2 * q[0] + a3 * q[1],
+        a0 * q[3] + a1 * q[2] - a2 * q[1] + a3 * q[0],
+    ])
+
+
+def twisted_ring(twist: float, chi3: float = 2.0 / 3.0, radius: float = 1.0,
+                 nodes: int = 101) -> tuple[BoundaryValueProblem, tuple]:
+    """Michell's problem: a closed isotropic ring whose ends are joined with the cross
+    section turned by ``twist`` (the parameter ``twist`` = kappa3 L) about the tangent.
+
+    Gauges: the first end sits at the origin with the identity frame (rigid motions; the
+    starting point on the closed rod is thereby fixed too); |q(-L/2)| = 1.  Closure: the
+    position is periodic and the frame at +L/2 is the first frame turned by ``twist``
+    about the common tangent z.  The trivial solution is the circle (a helix of tilt
+    pi/2) with s3 = chi3 twist / L.
+    """
+    length = 2 * np.pi * radius
+    helix = Helix(alpha=np.pi / 2, radius=radius, chi3=chi3, s3=chi3 * twist / length, s0=-length / 2)
+    layout = StateLayout(frame=True)
+    equations = RodEquations(helix.energy_model(), layout)
+    t, s = helix_mesh(helix, length, nodes)
+    y = helix.state(s, layout)
+    quat_rows, pos_rows = layout.rows("q0", "q1", "q2", "q3"), layout.rows("X", "Y", "Z")
+    q_start = y[quat_rows, 0]
+    inverse = np.array([q_start[0], -q_start[1], -q_start[2], -q_start[3]])
+    R_inverse = matrix_from_quaternion(inverse)
+    y[quat_rows] = _left_multiply(inverse, y[quat_rows])
+    y[pos_rows] = R_inverse @ (y[pos_rows] - y[pos_rows, :1])
+    conditions = (C.position("start") + C.quaternion_norm("start") + C.orientation("start")
+                  + C.closed(frame_states=(), position_states=("X", "Y", "Z"))
+                  + C.end_rotation("twist"))
+    problem = BoundaryValueProblem(
+        equations, conditions, {"nu": helix.tension, "L": length, "twist": twist},
+        name="twisted ring",
+        gauges=("position and frame of the first end (rigid motions and the starting point)",
+                "|q(-L/2)| = 1"),
+    )
+    return problem, (t, y, np.array([helix.tension]))

@@ -112,3 +112,38 @@ def elastica_pinned(load: float, length: float = 1.0, energy: EnergyModel | None
     # at a moment-free end F_3 = nu and F . e3 = -P cos(psi)
     nu = -load * np.cos(amplitude)
     return problem, (t, y, np.array([nu]))
+
+
+def clamped_strip(end_distance: float = 0.8, clamp_angle: float = 0.0, length: float = 1.0,
+                  energy: EnergyModel | None = None, nodes: int = 201) -> tuple[BoundaryValueProblem, tuple]:
+    """A buckled planar strip with both ends clamped at the angle ``clamp_angle`` (the
+    parameter ``angle``, both clamps turned the same way) at the fixed end distance
+    ``end_distance`` < L: the snap-through set-up of a bistable arch, whose inverted
+    state disappears at a fold as the clamps turn.  The guess is the first clamped mode.
+    """
+    if not 0.0 < end_distance < length:
+        raise ValueError(f"the clamped strip buckles only for 0 < end distance < L, got {end_distance}")
+    energy = isotropic_kirchhoff() if energy is None else energy
+    layout = StateLayout(planar=True)
+    equations = RodEquations(energy, layout)
+    conditions = (C.value("psi", "start", "angle") + C.value("psi", "end", "angle")
+                  + C.value("x", "start", 0.0) + C.value("z", "start", 0.0)
+                  + C.value("x", "end", 0.0) + C.value("z", "end", end_distance))
+    t = np.linspace(T_START, T_END, nodes)
+    # first clamped mode psi = A sin(2 pi (t + 1/2)), amplitude from the end shortening
+    # 1 - d/L ~ A^2 / 4 for small A
+    amplitude = 2 * np.sqrt(1 - end_distance / length)
+    phase = 2 * np.pi * (t - T_START)
+    psi = clamp_angle + amplitude * np.sin(phase)
+    y = np.zeros((layout.n, nodes))
+    y[layout.row("psi")] = psi
+    y[layout.row("kappa2")] = amplitude * 2 * np.pi / length * np.cos(phase)
+    y[layout.row("dS2")] = -amplitude * (2 * np.pi / length) ** 2 * np.sin(phase)
+    ds = length * np.gradient(t)
+    y[layout.row("x")] = np.concatenate([[0.0], np.cumsum(0.5 * (np.sin(psi[1:]) + np.sin(psi[:-1])) * ds[1:])])
+    y[layout.row("z")] = np.concatenate([[0.0], np.cumsum(0.5 * (np.cos(psi[1:]) + np.cos(psi[:-1])) * ds[1:])])
+    # Euler load of the clamped first mode, 4 pi^2 / L^2, as the compressive guess
+    nu = -(2 * np.pi / length) ** 2
+    problem = BoundaryValueProblem(equations, conditions, {"nu": nu, "L": length, "angle": clamp_angle},
+                                   name="clamped strip")
+    return problem, (t, y, np.array([nu]))
