@@ -1,0 +1,210 @@
+"""Scripted continuation runs from TOML configs (``rodbvp run CONFIG.toml``).
+
+A config names a problem, the parameter to continue in, step control and bounds, and
+optionally branch switching at the branch points found::
+
+    [problem]
+    kind = "elastica_pinned"       # see rodbvp.runs.problems.PROBLEMS
+    load = 1.0
+
+    [continuation]
+    parameter = "P"
+    ds = 1.0
+    max_steps = 60
+    bounds = [0.0, 100.0]
+
+    [switch]                       # optional
+    at = [1]                       # which BPs of branch 1 (1-based), or "all"
+    max_steps = 40
+    bounds = [0.0, 70.0]
+
+The output folder gets points.csv, special_points.csv, solutions/, points.parquet,
+summary.json, summary.txt and bifurcation.png.  A run interrupted before summary.json
+was written resumes from the last stored point when started again on the same folder.
+"""
+
+from __future__ import annotations
+
+import json
+import time
+import tomllib
+from dataclasses import fields
+from pathlib import Path
+
+import numpy as np
+
+from rodbvp.continuation.branch import BranchWriter, read_points, read_special_points
+from rodbvp.continuation.engine import Branch, Continuation, ContinuationError, ContinuationSettings
+from rodbvp.runs.problems import PROBLEMS
+
+#: Config sections and the keys each may hold (besides problem builder arguments).
+SECTIONS = {"run", "problem", "continuation", "switch", "plot"}
+SWITCH_KEYS = {"at", "senses", "max_steps", "bounds", "ds", "ds_max"}
+RUN_KEYS = {"name", "output"}
+PLOT_KEYS = {"x", "y"}
+#: Default output root when neither --out nor [run] output is given.
+DEFAULT_OUTPUT_ROOT = Path("runs")
+
+
+class ConfigError(ValueError):
+    """A config that cannot be run; the message names the key and what to change."""
+
+
+def load_config(path: Path | str) -> dict:
+    path = Path(path)
+    if not path.exists():
+        raise ConfigError(f"config {path} does not exist")
+    try:
+        config = tomllib.loads(path.read_text())
+    except tomllib.TOMLDecodeError as error:
+        raise ConfigError(f"config {path} is not valid TOML: {error}") from None
+    unknown = set(config) - SECTIONS
+    if unknown:
+        raise ConfigError(f"config {path}: unknown sections {sorted(unknown)}; allowed: {sorted(SECTIONS)}")
+    for section in ("problem", "continuation"):
+        if section not in config:
+            raise ConfigError(f"config {path}: a [{section}] section is required")
+    return config
+
+
+def _check_keys(section: str, table: dict, allowed: set[str]) -> None:
+    unknown = set(table) - allowed
+    if unknown:
+        raise ConfigError(f"[{section}]: unknown keys {sorted(unknown)}; allowed: {sorted(allowed)}")
+
+
+def settings_from(table: dict, section: str = "continuation") -> ContinuationSettings:
+    """ContinuationSettings from a config table (``parameter`` and ``direction`` excluded)."""
+    allowed = {f.name for f in fields(ContinuationSettings)} - {"events", "stop_when"}
+    values = {k: v for k, v in table.items() if k not in ("parameter", "direction")}
+    _check_keys(section, values, allowed)
+    if "bounds" in values:
+        bounds = values["bounds"]
+        if len(bounds) != 2 or bounds[0] >= bounds[1]:
+            raise ConfigError(f"[{section}] bounds must be [lower, upper] with lower < upper, got {bounds}")
+        values["bounds"] = (float(bounds[0]), float(bounds[1]))
+    return ContinuationSettings(**values)
+
+
+def build_problem(table: dict):
+    table = dict(table)
+    kind = table.pop("kind", None)
+    if kind not in PROBLEMS:
+        raise ConfigError(f"[problem] kind must be one of {sorted(PROBLEMS)}, got {kind!r}")
+    try:
+        return PROBLEMS[kind](**table)
+    except TypeError as error:
+        raise ConfigError(f"[problem] kind {kind!r}: {error}") from None
+    except ValueError as error:
+        raise ConfigError(f"[problem] kind {kind!r}: {error}") from None
+
+
+def _switch_targets(branch: Branch, at) -> list:
+    points = branch.of_type("BP")
+    if at == "all":
+        return points
+    try:
+        return [points[i - 1] for i in at if 1 <= i <= len(points)]
+    except TypeError:
+        raise ConfigError(f'[switch] at must be "all" or a list of BP numbers, got {at!r}') from None
+
+
+def run_config(path: Path | str, out: Path | str | None = None, progress: bool = True) -> Path:
+    """Run a config; returns the output folder."""
+    config = load_config(path)
+    run_table = config.get("run", {})
+    _check_keys("run", run_table, RUN_KEYS)
+    name = run_table.get("name", Path(path).stem)
+    folder = Path(out) if out is not None else Path(run_table.get("output", DEFAULT_OUTPUT_ROOT / name))
+    cont = dict(config["continuation"])
+    if "parameter" not in cont:
+        raise ConfigError("[continuation] parameter is required (the held parameter to continue in)")
+    parameter = cont["parameter"]
+    direction = float(cont.get("direction", 1.0))
+    settings = settings_from(cont)
+    problem, guess = build_problem(config["problem"])
+    if parameter not in problem.parameter_names:
+        raise ConfigError(f"[continuation] parameter {parameter!r} is not a parameter of {problem.name}; "
+                          f"choose one of {problem.parameter_names}")
+    switch = dict(config.get("switch", {}))
+    _check_keys("switch", switch, SWITCH_KEYS)
+    started = time.perf_counter()
+    resuming = (folder / "points.csv").exists() and not (folder / "summary.json").exists()
+    writer = BranchWriter(folder)
+    engine = Continuation(problem, parameter, settings, writer, progress=progress)
+    try:
+        if resuming:
+            primary = engine.resume(folder, branch_id=1)
+            primary.points = _reload_points(engine, folder, 1)
+        else:
+            primary = engine.run(engine.start_point(guess), direction=direction)
+    except ContinuationError as error:
+        raise ConfigError(f"{name}: {error}") from None
+    branches = [primary]
+    if switch:
+        switch_settings = dict(cont)
+        switch_settings.update({k: v for k, v in switch.items() if k not in ("at", "senses")})
+        engine.settings = settings_from(switch_settings, "switch")
+        for bp in _switch_targets(primary, switch.get("at", [1])):
+            branches += engine.switch(primary, bp, senses=tuple(switch.get("senses", (1.0,))))
+    elapsed = time.perf_counter() - started
+    _summarise(folder, name, parameter, branches, elapsed, config.get("plot", {}))
+    return folder
+
+
+def _reload_points(engine: Continuation, folder: Path, branch_id: int) -> list:
+    """Points of a stored branch, re-analysed (for switching after a resumed run)."""
+    from rodbvp.bvp.solve import Solution
+    from rodbvp.continuation.branch import load_solution
+
+    rows = read_points(folder)
+    rows = rows[rows["branch"] == branch_id].sort_values("point")
+    points, previous = [], None
+    for _, row in rows.iterrows():
+        data = load_solution(folder, branch_id, int(row["point"]))
+        point = engine._analyse(Solution(engine.extended, data["t"], data["y"], data["p"]), previous)
+        point.type, point.label = row["type"], row["label"] if row["type"] else None
+        point.kernel_dimension = int(row.get("kernel_dimension", 0) or 0)
+        previous = point.tangent
+        points.append(point)
+    return points
+
+
+def _summarise(folder: Path, name: str, parameter: str, branches: list[Branch], elapsed: float,
+               plot: dict) -> None:
+    special = read_special_points(folder)
+    summary = {
+        "name": name,
+        "parameter": parameter,
+        "seconds": round(elapsed, 2),
+        "branches": [{"id": b.id, "points": len(b.points), "origin": b.origin, "stop": b.stop_reason}
+                     for b in branches],
+        "special_points": special[["branch", "point", "label", "type", "value"]].to_dict("records"),
+    }
+    lines = [f"run {name}: continuation in {parameter}, {elapsed:.1f} s"]
+    for b in summary["branches"]:
+        origin = f" from BP label {b['origin'][1]} of branch {b['origin'][0]}" if b["origin"] else ""
+        lines.append(f"  branch {b['id']}{origin}: {b['points']} points; {b['stop']}")
+    lines.append("special points:")
+    for row in summary["special_points"]:
+        lines.append(f"  {row['type']:>2} label {row['label']} branch {row['branch']} point {row['point']}: "
+                     f"{parameter} = {row['value']:.12g}")
+    (folder / "summary.txt").write_text("\n".join(lines) + "\n")
+    _plot(folder, parameter, plot)
+    (folder / "summary.json").write_text(json.dumps(summary, indent=2, default=_jsonable))
+
+
+def _jsonable(value):
+    if isinstance(value, (np.integer,)):
+        return int(value)
+    if isinstance(value, (np.floating,)):
+        return float(value)
+    return str(value)
+
+
+def _plot(folder: Path, parameter: str, plot: dict) -> None:
+    _check_keys("plot", plot, PLOT_KEYS)
+    from rodbvp.plots.diagrams import bifurcation_diagram
+
+    bifurcation_diagram(read_points(folder), x=plot.get("x", "value"), y=plot.get("y", "amplitude"),
+                        xlabel=parameter, path=folder / "bifurcation.png")
