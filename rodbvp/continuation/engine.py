@@ -71,6 +71,9 @@ class ContinuationSettings:
     max_steps: int = 100
     bounds: tuple[float, float] = (-np.inf, np.inf)
     tol: float = 1e-8
+    #: tolerance of the correctors that locate special points (None: tol); tighter than
+    #: tol buys precision where it matters without paying for it at every step
+    locate_tol: float | None = None
     max_nodes: int = DEFAULT_MAX_NODES
     grow: float = 1.5
     shrink: float = 0.5
@@ -124,6 +127,8 @@ class Branch:
     stop_reason: str = ""
     #: index on disk of points[0] (non-zero for a resumed branch)
     offset: int = 0
+    #: special points that were detected but could not be located, and why
+    warnings: list[str] = field(default_factory=list)
 
     @property
     def special_points(self) -> list[Point]:
@@ -160,7 +165,10 @@ class Continuation:
         # predictor was too far): fail it, so that the step is retried shorter
         nodes = self.settings.max_nodes if careful else min(self.settings.max_nodes,
                                                              MESH_GROWTH_LIMIT * len(guess[0]))
-        solution = solve(problem, guess, tol=self.settings.tol, max_nodes=nodes)
+        tol = self.settings.tol
+        if careful and self.settings.locate_tol is not None:
+            tol = self.settings.locate_tol
+        solution = solve(problem, guess, tol=tol, max_nodes=nodes)
         return self._as_extended(solution)
 
     def _as_extended(self, solution: Solution) -> Solution:
@@ -307,30 +315,40 @@ class Continuation:
         return point
 
     def _special_points_between(self, branch: Branch, previous: Point, new: Point, ds: float) -> list[Point]:
-        found: list[Point] = []
         s = self.settings
+        searches: list[tuple[str, Callable[[], Point]]] = []
         if s.detect_folds and previous.tangent[-1] * new.tangent[-1] < 0:
-            found.append(self._label(self._locate_root(previous, ds, lambda pt: pt.tangent[-1]), "LP"))
+            searches.append(("LP", lambda: self._locate_root(previous, ds, lambda pt: pt.tangent[-1])))
         if s.detect_branch_points and previous.bp_test * new.bp_test < 0:
-            point = self._locate_root(previous, ds, lambda pt: pt.bp_test)
-            point.kernel_dimension = 1
-            found.append(self._label(point, "BP"))
+            searches.append(("BP", lambda: self._locate_root(previous, ds, lambda pt: pt.bp_test)))
         for name in s.events:
             if previous.events[name] * new.events[name] < 0:
-                found.append(self._label(self._locate_root(previous, ds, lambda pt, n=name: pt.events[n]), "UZ"))
+                searches.append(("UZ", lambda n=name: self._locate_root(previous, ds, lambda pt: pt.events[n])))
         if s.detect_double_kernels and len(branch.points) >= 2:
             before = branch.points[-2]
             if (previous.sigma < before.sigma and previous.sigma < new.sigma
                     and previous.sigma < DIP_SCREEN * previous.sigma_max
                     and previous.bp_test * new.bp_test > 0 and before.bp_test * previous.bp_test > 0):
                 span = float(before.tangent @ self._scaled(new.u - before.u))
-                point = self._locate_minimum(before, span)
-                if point.sigma < DOUBLE_KERNEL_RATIO * point.sigma_max:
-                    lin = point.linearization
-                    sigma = np.linalg.svd(np.vstack([lin.matrix / self._weights, point.tangent]),
-                                          compute_uv=False)
-                    point.kernel_dimension = int(np.sum(sigma < DOUBLE_KERNEL_RATIO * sigma[0]))
-                    found.append(self._label(point, "BP"))
+                searches.append(("BP2", lambda: self._locate_minimum(before, span)))
+        found: list[Point] = []
+        for kind, search in searches:
+            try:
+                point = search()
+            except (RuntimeError, ValueError) as error:
+                branch.warnings.append(f"{kind} between {self.parameter} = {previous.parameter:.10g} and "
+                                       f"{new.parameter:.10g} not located: {error}")
+                continue
+            if kind == "BP2":
+                sigma = np.linalg.svd(np.vstack([point.linearization.matrix / self._weights, point.tangent]),
+                                      compute_uv=False)
+                if point.sigma >= DOUBLE_KERNEL_RATIO * point.sigma_max:
+                    continue
+                point.kernel_dimension = int(np.sum(sigma < DOUBLE_KERNEL_RATIO * sigma[0]))
+                kind = "BP"
+            elif kind == "BP":
+                point.kernel_dimension = 1
+            found.append(self._label(point, kind))
         return sorted(found, key=lambda pt: float(previous.tangent @ self._scaled(pt.u - previous.u)))
 
     # -- running a branch --------------------------------------------------------

@@ -153,13 +153,18 @@ def twisted_ring(twist: float, chi3: float = 2.0 / 3.0, radius: float = 1.0,
     R_inverse = matrix_from_quaternion(inverse)
     y[quat_rows] = _left_multiply(inverse, y[quat_rows])
     y[pos_rows] = R_inverse @ (y[pos_rows] - y[pos_rows, :1])
+    # The isotropic ring has a continuous symmetry that keeps every condition: turn the
+    # whole rod about the common tangent z and turn the material frame back.  It makes one
+    # closure condition a consequence of the others (checked: the x closure, Delta X, holds
+    # to round-off at every converged solution, tests/test_continuation.py), which is
+    # replaced by the phase condition kappa1(-L/2) = 0 that fixes the symmetry.
     conditions = (C.position("start") + C.quaternion_norm("start") + C.orientation("start")
-                  + C.closed(frame_states=(), position_states=("X", "Y", "Z"))
-                  + C.end_rotation("twist"))
+                  + C.closed(frame_states=(), position_states=("Y", "Z"))
+                  + C.end_rotation("twist") + C.value("kappa1", "start", 0.0))
     problem = BoundaryValueProblem(
         equations, conditions, {"nu": helix.tension, "L": length, "twist": twist},
         name="twisted ring",
         gauges=("position and frame of the first end (rigid motions and the starting point)",
-                "|q(-L/2)| = 1"),
+                "|q(-L/2)| = 1", "kappa1(-L/2) = 0: the rotation about the first tangent (Delta X implied)"),
     )
     return problem, (t, y, np.array([helix.tension]))

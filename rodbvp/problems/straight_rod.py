@@ -116,17 +116,18 @@ def elastica_pinned(load: float, length: float = 1.0, energy: EnergyModel | None
 
 def clamped_strip(end_distance: float = 0.8, clamp_angle: float = 0.0, length: float = 1.0,
                   energy: EnergyModel | None = None, nodes: int = 201) -> tuple[BoundaryValueProblem, tuple]:
-    """A buckled planar strip with both ends clamped at the angle ``clamp_angle`` (the
-    parameter ``angle``, both clamps turned the same way) at the fixed end distance
-    ``end_distance`` < L: the snap-through set-up of a bistable arch, whose inverted
-    state disappears at a fold as the clamps turn.  The guess is the first clamped mode.
+    """A buckled planar strip clamped at both ends at the fixed end distance
+    ``end_distance`` < L, the first clamp turned by ``clamp_angle`` (the parameter
+    ``angle``), the second held at 0: turning one clamp of a bistable arch makes it snap
+    at a fold (no reflection symmetry is left to turn the fold into a pitchfork, as
+    turning both clamps alike would).  The guess is the first clamped mode.
     """
     if not 0.0 < end_distance < length:
         raise ValueError(f"the clamped strip buckles only for 0 < end distance < L, got {end_distance}")
     energy = isotropic_kirchhoff() if energy is None else energy
     layout = StateLayout(planar=True)
     equations = RodEquations(energy, layout)
-    conditions = (C.value("psi", "start", "angle") + C.value("psi", "end", "angle")
+    conditions = (C.value("psi", "start", "angle") + C.value("psi", "end", 0.0)
                   + C.value("x", "start", 0.0) + C.value("z", "start", 0.0)
                   + C.value("x", "end", 0.0) + C.value("z", "end", end_distance))
     t = np.linspace(T_START, T_END, nodes)
@@ -134,7 +135,7 @@ def clamped_strip(end_distance: float = 0.8, clamp_angle: float = 0.0, length: f
     # 1 - d/L ~ A^2 / 4 for small A
     amplitude = 2 * np.sqrt(1 - end_distance / length)
     phase = 2 * np.pi * (t - T_START)
-    psi = clamp_angle + amplitude * np.sin(phase)
+    psi = clamp_angle * (T_END - t) + amplitude * np.sin(phase)
     y = np.zeros((layout.n, nodes))
     y[layout.row("psi")] = psi
     y[layout.row("kappa2")] = amplitude * 2 * np.pi / length * np.cos(phase)

@@ -177,14 +177,15 @@ def _summarise(folder: Path, name: str, parameter: str, branches: list[Branch], 
         "name": name,
         "parameter": parameter,
         "seconds": round(elapsed, 2),
-        "branches": [{"id": b.id, "points": len(b.points), "origin": b.origin, "stop": b.stop_reason}
-                     for b in branches],
+        "branches": [{"id": b.id, "points": len(b.points), "origin": b.origin, "stop": b.stop_reason,
+                      "warnings": b.warnings} for b in branches],
         "special_points": special[["branch", "point", "label", "type", "value"]].to_dict("records"),
     }
     lines = [f"run {name}: continuation in {parameter}, {elapsed:.1f} s"]
     for b in summary["branches"]:
         origin = f" from BP label {b['origin'][1]} of branch {b['origin'][0]}" if b["origin"] else ""
         lines.append(f"  branch {b['id']}{origin}: {b['points']} points; {b['stop']}")
+        lines += [f"    warning: {w}" for w in b["warnings"]]
     lines.append("special points:")
     for row in summary["special_points"]:
         lines.append(f"  {row['type']:>2} label {row['label']} branch {row['branch']} point {row['point']}: "

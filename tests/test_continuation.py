@@ -1,0 +1,117 @@
+"""Continuation: branch points, folds, events, switching and restarts, each found by
+continuation (the formulas only check the answers)."""
+
+import numpy as np
+import pandas as pd
+import pytest
+
+from rodbvp.cli import main
+from rodbvp.continuation.branch import BranchWriter, read_points, read_special_points
+from rodbvp.continuation.engine import Continuation, ContinuationSettings
+from rodbvp.problems.straight_rod import clamped_strip, elastica_load, elastica_pinned
+from rodbvp.runs.runner import ConfigError, run_config
+
+GREENHILL_CLAMPED = 2 * 4.493409457909064
+REQUIRED_COLUMNS = {"branch", "point", "label", "type", "s3", "f", "j", "nu", "energy", "L",
+                    "value", "amplitude"}
+LOCATION_RTOL = 1e-8
+
+
+def _bps(folder, branch=1):
+    special = read_special_points(folder)
+    return special[(special["type"] == "BP") & (special["branch"] == branch)]["value"].to_numpy()
+
+
+@pytest.mark.slow
+def test_elastica_run(tmp_path):
+    """BPs at pi^2, 4 pi^2, 9 pi^2; the switched branch is the elliptic-integral elastica."""
+    folder = run_config("continuation_runs/elastica_pinned.toml", out=tmp_path, progress=False)
+    points = read_points(folder)
+    assert REQUIRED_COLUMNS <= set(points.columns)
+    assert REQUIRED_COLUMNS <= set(read_special_points(folder).columns)
+    np.testing.assert_allclose(_bps(folder)[:3], np.pi ** 2 * np.array([1, 4, 9]), rtol=LOCATION_RTOL)
+    buckled = points[points["branch"] == 2].iloc[1:]
+    theta0 = np.abs(buckled["end_rotation"].to_numpy())
+    assert theta0.max() > 2.9
+    expected = np.array([elastica_load(t) for t in theta0])
+    np.testing.assert_allclose(buckled["value"].to_numpy(), expected, rtol=1e-7)
+    assert (folder / "bifurcation.png").stat().st_size > 0
+    assert "BP" in (folder / "summary.txt").read_text()
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("config, expected", [
+    ("greenhill_clamped", GREENHILL_CLAMPED),
+    ("greenhill_hinged", 2 * np.pi),
+])
+def test_greenhill_runs(config, expected, tmp_path):
+    """The first BP in M L / B = s3 L (L = 1) is a double kernel found as a minimum."""
+    assert main(["run", f"continuation_runs/{config}.toml", "--out", str(tmp_path), "--quiet"]) == 0
+    special = read_special_points(tmp_path)
+    bp = special[special["type"] == "BP"].iloc[0]
+    assert bp["s3"] * bp["L"] == pytest.approx(expected, rel=LOCATION_RTOL)
+    assert bp["value"] == pytest.approx(expected, rel=LOCATION_RTOL)
+    assert bp["kernel_dimension"] == 2
+
+
+@pytest.mark.slow
+def test_fold_is_traversed_and_located_without_bp():
+    problem, guess = clamped_strip(0.8, nodes=101)
+    engine = Continuation(problem, "angle", ContinuationSettings(ds=0.05, ds_max=0.2, max_steps=40,
+                                                                bounds=(-3.0, 3.0), tol=1e-7))
+    branch = engine.run(engine.start_point(guess), direction=-1.0)
+    folds = branch.of_type("LP")
+    assert folds, branch.stop_reason
+    assert not branch.of_type("BP")
+    values = np.array([pt.parameter for pt in branch.points])
+    fold = folds[0].parameter
+    assert fold == pytest.approx(values.min(), abs=1e-9)  # the turning point of the parameter
+    assert abs(folds[0].tangent[-1]) < 1e-8
+    after = values[[i for i, pt in enumerate(branch.points) if pt is folds[0]][0] + 1:]
+    assert after[-1] > fold  # traversed: the parameter comes back
+
+
+def test_user_event_is_located(tmp_path):
+    problem, guess = elastica_pinned(12.0, amplitude=0.8, nodes=101)
+    rotation = problem.equations.layout.row("psi")
+    settings = ContinuationSettings(ds=0.5, ds_max=2.0, max_steps=15, bounds=(10.5, 40.0),
+                                    events={"theta0_is_1": lambda sol: abs(sol(np.array([-0.5]))[rotation, 0]) - 1.0})
+    engine = Continuation(problem, "P", settings, BranchWriter(tmp_path))
+    branch = engine.run(engine.start_point(guess), direction=-1.0)  # theta0 = 1 lies below P = 12
+    events = branch.of_type("UZ")
+    assert len(events) == 1
+    assert events[0].parameter == pytest.approx(elastica_load(1.0), rel=1e-9)
+    assert "UZ" in set(read_special_points(tmp_path)["type"])
+
+
+def test_interrupted_branch_resumes(tmp_path):
+    problem, guess = elastica_pinned(1.0, nodes=101)
+    first = Continuation(problem, "P", ContinuationSettings(ds=1.0, ds_max=5.0, max_steps=6,
+                                                            bounds=(0.0, 50.0)), BranchWriter(tmp_path))
+    first.run(first.start_point(guess))
+    stored = read_points(tmp_path)
+    again = Continuation(problem, "P", ContinuationSettings(ds=1.0, ds_max=5.0, max_steps=30,
+                                                            bounds=(0.0, 50.0)), BranchWriter(tmp_path))
+    branch = again.resume(tmp_path)
+    points = read_points(tmp_path)
+    assert len(points) > len(stored)
+    assert list(points["point"]) == list(range(len(points)))
+    assert points["value"].iloc[-1] == pytest.approx(50.0)
+    np.testing.assert_allclose(_bps(tmp_path)[:2], np.pi ** 2 * np.array([1, 4]), rtol=LOCATION_RTOL)
+    labels = read_special_points(tmp_path)["label"]
+    assert labels.is_unique
+    assert branch.stop_reason.startswith("P reached")
+
+
+def test_bad_config_is_refused(tmp_path):
+    config = tmp_path / "bad.toml"
+    config.write_text('[problem]\nkind = "elastica_pinned"\nload = 1.0\n[continuation]\nparameter = "Q"\n')
+    with pytest.raises(ConfigError, match="'Q'"):
+        run_config(config, out=tmp_path / "out")
+    config.write_text('[problem]\nkind = "noodle"\n[continuation]\nparameter = "P"\n')
+    with pytest.raises(ConfigError, match="kind must be one of"):
+        run_config(config, out=tmp_path / "out")
+    config.write_text('[problem]\nkind = "elastica_pinned"\nload = 1.0\n[continuation]\nparameter = "P"\nstep = 1\n')
+    with pytest.raises(ConfigError, match="step"):
+        run_config(config, out=tmp_path / "out")
+    assert main(["run", str(tmp_path / "missing.toml")]) == 2
