@@ -2,7 +2,6 @@
 continuation (the formulas only check the answers)."""
 
 import numpy as np
-import pandas as pd
 import pytest
 
 from rodbvp.cli import main

@@ -5,26 +5,11 @@ import numpy as np
 import pytest
 from scipy.integrate import solve_ivp
 
-from rodbvp.energy.models import (
-    anisotropic_cubic,
-    anisotropic_kirchhoff,
-    anisotropic_quartic,
-    bend_twist_coupling,
-    isotropic_kirchhoff,
-)
 from rodbvp.equations.layout import LayoutError, StateLayout
 from rodbvp.equations.system import RodEquations
 from rodbvp.exact.helix import Helix, matrix_from_quaternion
 
-MODELS = {
-    "isotropic": isotropic_kirchhoff(chi3=0.7),
-    "isotropic_c0": isotropic_kirchhoff(chi3=0.9, c0=0.6, c3=-0.3),
-    "anisotropic": anisotropic_kirchhoff(chi2=1.4, chi3=0.8, c1=0.2, c2=-0.1, c3=0.3),
-    "coupled": anisotropic_kirchhoff(chi2=1.2, chi3=0.9) + bend_twist_coupling(0.2, -0.15),
-    "anharmonic": anisotropic_kirchhoff(chi2=1.1, chi3=0.7)
-    + anisotropic_cubic(0.1, -0.2, 0.05, 0.1, 0.03) + anisotropic_quartic(0.05, 0.02, 0.1, 0.07, 0.01),
-    "anisotropic_plain": anisotropic_kirchhoff(chi2=1.3, chi3=0.8) + anisotropic_quartic(0.05, 0.02),
-}
+from model_zoo import MODELS, PLANAR_MODELS  # noqa: E402
 LAYOUTS = {
     "core": StateLayout(),
     "cylindrical": StateLayout(cylindrical=True),
@@ -80,8 +65,6 @@ def _regular_states(rng, equations, nu, m=9):
     return np.array(columns).T
 
 
-#: Planar motion is an equilibrium only for energies with S_1 = S_3 = 0 at kappa_1 = kappa_3 = 0.
-PLANAR_MODELS = {"isotropic", "anisotropic_plain"}
 JACOBIAN_CASES = [(m, lay) for m in MODELS for lay in LAYOUTS if lay != "planar" or m in PLANAR_MODELS]
 
 

@@ -43,7 +43,7 @@ def _rotation_and_derivative(q, R, dR):
 
 
 @njit(cache=True, error_model="numpy")
-def evaluate_conditions(ya, yb, p, codes, exps, coefs, ccoef,
+def evaluate_conditions(ya, yb, p, codes, exps, coefs, ccoef, quad,
                         kinds, ends, index, target_param, target_value, target_sign, extra):
     """Residuals (k,), d/dya (k, n), d/dyb (k, n), d/dp (k, len(p)).
 
@@ -129,7 +129,7 @@ def evaluate_conditions(ya, yb, p, codes, exps, coefs, ccoef,
             uses_core = True
             for c in range(N_CORE):
                 core[c] = y[codes[c]] if codes[c] >= 0 else 0.0
-            _core_point(core, p[0], exps, coefs, ccoef, True, work, f, J)
+            _core_point(core, p[0], exps, coefs, ccoef, quad, True, work, f, J)
             F2 = Fvec[0] ** 2 + Fvec[1] ** 2 + Fvec[2] ** 2
             Fm = np.sqrt(F2)
             if kind == TORQUE:

@@ -78,6 +78,17 @@ def evaluate_energy(k1, k2, k3, exponents, coefficients, curvature_coef, S, G, d
     ``coefficients`` an (n,) float array describing the polynomial part.
     """
     powers = np.empty((3, MAX_EXPONENT + 1))
+    order = np.zeros(3, dtype=np.int64)
+    return evaluate_energy_into(k1, k2, k3, exponents, coefficients, curvature_coef, S, G, dG,
+                                True, powers, order)
+
+
+@njit(cache=True, error_model="numpy")
+def evaluate_energy_into(k1, k2, k3, exponents, coefficients, curvature_coef, S, G, dG,
+                         third, powers, order) -> float:
+    """:func:`evaluate_energy` with caller-owned scratch (``powers`` (3, MAX_EXPONENT + 1),
+    ``order`` (3,) int64) and the third derivatives only when ``third``: the hot loops
+    of the right-hand side call this once per mesh point without allocating."""
     kappa = (k1, k2, k3)
     for i in range(3):
         powers[i, 0] = 1.0
@@ -87,7 +98,7 @@ def evaluate_energy(k1, k2, k3, exponents, coefficients, curvature_coef, S, G, d
     G[:, :] = 0.0
     dG[:, :, :] = 0.0
     F = 0.0
-    order = np.zeros(3, dtype=np.int64)
+    order[:] = 0
     for t in range(exponents.shape[0]):
         a, b, c = exponents[t, 0], exponents[t, 1], exponents[t, 2]
         C = coefficients[t]
@@ -98,7 +109,7 @@ def evaluate_energy(k1, k2, k3, exponents, coefficients, curvature_coef, S, G, d
             for j in range(3):
                 order[j] += 1
                 G[i, j] += C * _monomial_derivative(powers, a, b, c, order[0], order[1], order[2])
-                for k in range(3):
+                for k in range(3 if third else 0):
                     order[k] += 1
                     dG[i, j, k] += C * _monomial_derivative(
                         powers, a, b, c, order[0], order[1], order[2]

@@ -97,15 +97,42 @@ class EnergyModel:
         """(n,) float64 coefficients, in the order of :attr:`exponents`."""
         return np.array(list(self.terms.values()), dtype=np.float64)
 
-    def kernel_data(self) -> tuple[np.ndarray, np.ndarray, float]:
-        """The arrays the compiled kernels take: (exponents, coefficients, curvature_coef)."""
-        return self.exponents, self.coefficients, float(self.curvature_coef)
+    @property
+    def is_quadratic(self) -> bool:
+        """A polynomial of degree <= 2 without the Frenet-curvature term."""
+        return self.curvature_coef == 0.0 and all(sum(e) <= 2 for e in self.terms)
+
+    def quadratic_data(self) -> np.ndarray:
+        """(flag, G0 row by row, b, c) with F = kappa.G0 kappa/2 + b.kappa + c; the flag is 0
+        (and the rest unused) unless the model is quadratic."""
+        quad = np.zeros(14)
+        if not self.is_quadratic:
+            return quad
+        quad[0] = 1.0
+        G0 = quad[1:10].reshape(3, 3)
+        for exponent, coef in self.terms.items():
+            indices = [i for i in range(3) for _ in range(exponent[i])]
+            if len(indices) == 2:
+                i, j = indices
+                G0[i, j] += coef if i != j else 2.0 * coef
+                if i != j:
+                    G0[j, i] += coef
+            elif len(indices) == 1:
+                quad[10 + indices[0]] += coef
+            else:
+                quad[13] += coef
+        return quad
+
+    def kernel_data(self) -> tuple[np.ndarray, np.ndarray, float, np.ndarray]:
+        """The arrays the compiled kernels take: (exponents, coefficients, curvature_coef,
+        quadratic fast-path data)."""
+        return self.exponents, self.coefficients, float(self.curvature_coef), self.quadratic_data()
 
     # -- evaluation (NumPy-facing; the solver uses the compiled kernels) ---------
     def _evaluate(self, kappa: np.ndarray):
         kappa = np.asarray(kappa, dtype=float)
         flat = kappa.reshape(3, -1)
-        exps, coefs, ccoef = self.kernel_data()
+        exps, coefs, ccoef, _ = self.kernel_data()
         m = flat.shape[1]
         F = np.empty(m)
         S = np.empty((3, m))

@@ -25,7 +25,7 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
-from rodbvp.energy.kernels import evaluate_energy
+from rodbvp.energy.kernels import MAX_EXPONENT, evaluate_energy_into
 
 #: Number of core states and of forward-mode inputs (core states plus nu).
 N_CORE = 5
@@ -39,7 +39,7 @@ OBSERVABLES = (
 )
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", inline="always")
 def _solve3(G, v, out):
     """out = G^{-1} v for a 3x3 G by Cramer's rule (G is checked invertible upstream)."""
     a, b, c = G[0, 0], G[0, 1], G[0, 2]
@@ -54,17 +54,37 @@ def _solve3(G, v, out):
     out[2] = (C * v[0] + (b * g - a * h) * v[1] + (a * e - b * d) * v[2]) / det
 
 
-@njit(cache=True, error_model="numpy")
-def _core_point(core, nu, exps, coefs, ccoef, want_jac, work, f, J):
+@njit(cache=True, error_model="numpy", inline="always")
+def _quadratic_energy(k1, k2, k3, quad, S, G, dG, third) -> float:
+    """Fast path for quadratic energies F = kappa.G0 kappa / 2 + b.kappa + c, packed in
+    ``quad`` = (1, G0 row by row, b, c): S = G0 kappa + b, G = G0, dG = 0."""
+    kappa = (k1, k2, k3)
+    F = quad[13]
+    for i in range(3):
+        S[i] = quad[10 + i]
+        for j in range(3):
+            G[i, j] = quad[1 + 3 * i + j]
+            S[i] += G[i, j] * kappa[j]
+        F += (0.5 * (S[i] - quad[10 + i]) + quad[10 + i]) * kappa[i]
+    if third:
+        dG[:, :, :] = 0.0
+    return F
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def _core_point(core, nu, exps, coefs, ccoef, quad, want_jac, work, f, J):
     """Core right-hand side f (5,) at one point; with want_jac also J (5, 6) = df/d(core, nu).
 
     ``work`` is a scratch dict of arrays created by :func:`_workspace`.  Returns the
     forward-mode derivative arrays (kappa, S, P, T, W) for reuse by the reconstruction.
     """
-    S, G, dG, u, v, tmp, dk, dP, dS, du, dT, dW, dA, Fvec, dF = work
+    S, G, dG, u, v, tmp, dk, dP, dS, du, dT, dW, dA, Fvec, dF, powers, order = work
     k1, k2, k3 = core[0], core[1], core[2]
     P1, P2 = core[3], core[4]
-    energy = evaluate_energy(k1, k2, k3, exps, coefs, ccoef, S, G, dG)
+    if quad[0] != 0.0:
+        energy = _quadratic_energy(k1, k2, k3, quad, S, G, dG, want_jac)
+    else:
+        energy = evaluate_energy_into(k1, k2, k3, exps, coefs, ccoef, S, G, dG, want_jac, powers, order)
     T = k2 * S[0] - k1 * S[1]
     v[0], v[1], v[2] = P1, P2, T
     _solve3(G, v, u)
@@ -126,10 +146,11 @@ def _workspace():
         np.empty((3, N_INPUT)), np.empty((2, N_INPUT)), np.empty((3, N_INPUT)),  # dk, dP, dS
         np.empty((3, N_INPUT)), np.empty(N_INPUT), np.empty(N_INPUT),  # du, dT, dW
         np.empty(N_INPUT), np.empty(3), np.empty((3, N_INPUT)),  # dA, Fvec, dF
+        np.empty((3, MAX_EXPONENT + 1)), np.zeros(3, dtype=np.int64),  # energy scratch
     )
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", inline="always")
 def _cylindrical(S, Fvec, dS, dF, want_jac, out, dout):
     """phi', z' about the force axis (eq:phipzp) and their derivatives d/d(core, nu)."""
     F2 = Fvec[0] ** 2 + Fvec[1] ** 2 + Fvec[2] ** 2
@@ -154,7 +175,7 @@ def _cylindrical(S, Fvec, dS, dF, want_jac, out, dout):
         dout[1, x] = dF[2, x] / Fm - Fvec[2] * dFm / F2
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", inline="always")
 def _frame(q, kappa, out):
     """Quaternion q' = q (0, kappa) / 2 and position Y' = e3(q) (def:Streqs)."""
     w, x, y, z = q[0], q[1], q[2], q[3]
@@ -168,7 +189,7 @@ def _frame(q, kappa, out):
     out[6] = w * w - x * x - y * y + z * z
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", inline="always")
 def _frame_jac(q, kappa, dq, dkappa):
     """d(frame rhs)/dq (7, 4) and d/dkappa (7, 3)."""
     w, x, y, z = q[0], q[1], q[2], q[3]
@@ -188,14 +209,14 @@ def _frame_jac(q, kappa, dq, dkappa):
     dq[6, 0], dq[6, 1], dq[6, 2], dq[6, 3] = 2.0 * w, -2.0 * x, -2.0 * y, 2.0 * z
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", inline="always")
 def _gather_core(y, col, codes, core):
     for i in range(N_CORE):
         core[i] = y[codes[i], col] if codes[i] >= 0 else 0.0
 
 
 @njit(cache=True, error_model="numpy")
-def evaluate_system(y, nu, length, codes, exps, coefs, ccoef, want_jac):
+def evaluate_system(y, nu, length, codes, exps, coefs, ccoef, quad, want_jac):
     """dy/dt (n, m), and with want_jac df/dy (n, n, m) and df/d(nu, L) (n, 2, m).
 
     ``codes`` is :attr:`rodbvp.equations.layout.StateLayout.codes`.
@@ -219,7 +240,7 @@ def evaluate_system(y, nu, length, codes, exps, coefs, ccoef, want_jac):
     cyl_row, frame_row, plane_row = codes[5], codes[6], codes[7]
     for col in range(m):
         _gather_core(y, col, codes, core)
-        _core_point(core, nu, exps, coefs, ccoef, want_jac, work, f, J)
+        _core_point(core, nu, exps, coefs, ccoef, quad, want_jac, work, f, J)
         for i in range(N_CORE):
             r = codes[i]
             if r < 0:
@@ -277,7 +298,7 @@ def evaluate_system(y, nu, length, codes, exps, coefs, ccoef, want_jac):
 
 
 @njit(cache=True, error_model="numpy")
-def observables(y, nu, codes, exps, coefs, ccoef):
+def observables(y, nu, codes, exps, coefs, ccoef, quad):
     """Rows of :data:`OBSERVABLES` at every mesh point: the material force (eq:vecF), its
     square and F.S = F J (eq:H1pH2p), the intrinsic torques, F and kappa.S."""
     m = y.shape[1]
@@ -289,7 +310,7 @@ def observables(y, nu, codes, exps, coefs, ccoef):
     J = np.zeros((N_CORE, N_INPUT))
     for col in range(m):
         _gather_core(y, col, codes, core)
-        energy, T, W = _core_point(core, nu, exps, coefs, ccoef, False, work, f, J)
+        energy, T, W = _core_point(core, nu, exps, coefs, ccoef, quad, False, work, f, J)
         out[0, col], out[1, col], out[2, col] = Fvec[0], Fvec[1], Fvec[2]
         out[3, col] = Fvec[0] ** 2 + Fvec[1] ** 2 + Fvec[2] ** 2
         out[4, col] = Fvec[0] * S[0] + Fvec[1] * S[1] + Fvec[2] * S[2]
@@ -300,7 +321,7 @@ def observables(y, nu, codes, exps, coefs, ccoef):
 
 
 @njit(cache=True, error_model="numpy")
-def equilibrium_residuals(y, dyds, nu, codes, exps, coefs, ccoef):
+def equilibrium_residuals(y, dyds, nu, codes, exps, coefs, ccoef, quad):
     """Residuals of the equilibrium equations for a state y(s) with derivative dyds (per unit s).
 
     Rows: E_1, E_2 (eq:EL12), S_3' - kappa_2 S_1 + kappa_1 S_2 (eq:sym12), and
@@ -310,7 +331,7 @@ def equilibrium_residuals(y, dyds, nu, codes, exps, coefs, ccoef):
     m = y.shape[1]
     out = np.zeros((5, m))
     work = _workspace()
-    S, G = work[0], work[1]
+    G = work[1]
     core = np.empty(N_CORE)
     dcore = np.empty(N_CORE)
     f = np.empty(N_CORE)
@@ -318,7 +339,7 @@ def equilibrium_residuals(y, dyds, nu, codes, exps, coefs, ccoef):
     for col in range(m):
         _gather_core(y, col, codes, core)
         _gather_core(dyds, col, codes, dcore)
-        energy, T, W = _core_point(core, nu, exps, coefs, ccoef, False, work, f, J)
+        energy, T, W = _core_point(core, nu, exps, coefs, ccoef, quad, False, work, f, J)
         dS3 = G[2, 0] * dcore[0] + G[2, 1] * dcore[1] + G[2, 2] * dcore[2]
         dS1 = G[0, 0] * dcore[0] + G[0, 1] * dcore[1] + G[0, 2] * dcore[2]
         dS2 = G[1, 0] * dcore[0] + G[1, 1] * dcore[1] + G[1, 2] * dcore[2]

@@ -31,8 +31,7 @@ class RodEquations:
     def __post_init__(self) -> None:
         if self.layout.planar:
             self._check_planar()
-        exps, coefs, ccoef = self.energy.kernel_data()
-        object.__setattr__(self, "_kernel_args", (self.layout.codes, exps, coefs, ccoef))
+        object.__setattr__(self, "_kernel_args", (self.layout.codes, *self.energy.kernel_data()))
 
     def _check_planar(self) -> None:
         """Planar motion (kappa_1 = kappa_3 = 0) is invariant only if S_1 = S_3 = 0 there."""
@@ -70,8 +69,7 @@ class RodEquations:
     def observables(self, y: np.ndarray, nu: float) -> dict[str, np.ndarray]:
         """Material force, F^2, F.S, torques, energy density and kappa.S at every point."""
         y = np.ascontiguousarray(np.atleast_2d(y).reshape(self.layout.n, -1), dtype=np.float64)
-        codes, exps, coefs, ccoef = self._kernel_args
-        table = kernels.observables(y, float(nu), codes, exps, coefs, ccoef)
+        table = kernels.observables(y, float(nu), *self._kernel_args)
         out = dict(zip(kernels.OBSERVABLES, table))
         out["hamiltonian"] = -out["energy_density"]
         return out
@@ -104,9 +102,8 @@ class RodEquations:
 
     def residuals(self, y: np.ndarray, dyds: np.ndarray, nu: float) -> dict[str, np.ndarray]:
         """E_1, E_2, the torque constraint and the S_I' consistency for y(s), y'(s)."""
-        codes, exps, coefs, ccoef = self._kernel_args
         table = kernels.equilibrium_residuals(
             np.ascontiguousarray(y, dtype=np.float64),
-            np.ascontiguousarray(dyds, dtype=np.float64), float(nu), codes, exps, coefs, ccoef,
+            np.ascontiguousarray(dyds, dtype=np.float64), float(nu), *self._kernel_args,
         )
         return dict(zip(("E1", "E2", "torque_constraint", "dS1", "dS2"), table))

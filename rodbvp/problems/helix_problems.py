@@ -41,18 +41,23 @@ def helix_mesh(helix: Helix, length: float, nodes: int) -> tuple[np.ndarray, np.
     return t, length * t
 
 
+def _exact_helix(helix: Helix, length: float | None, nodes: int, layout: StateLayout):
+    """(length, re-phased helix, equations, t, exact states) of a helix problem."""
+    length = helix.default_length if length is None else length
+    helix = replace(helix, s0=-length / 2)
+    equations = RodEquations(helix.energy_model(), layout)
+    t, s = helix_mesh(helix, length, nodes)
+    return length, helix, equations, t, helix.state(s, layout)
+
+
 def force_axis_problem(helix: Helix, kind: str = "a", length: float | None = None,
                        nodes: int = 101) -> tuple[BoundaryValueProblem, tuple]:
     """Problem (a), (b) or (c) about ``helix`` and the exact helix (phase theta(-L/2) = 0)
     as (t, y, p) guess."""
     if kind not in FORCE_AXIS_KINDS:
         raise ValueError(f"force-axis problem kind must be one of {FORCE_AXIS_KINDS}, got {kind!r}")
-    length = helix.default_length if length is None else length
-    helix = replace(helix, s0=-length / 2)
     layout = StateLayout(cylindrical=True)
-    equations = RodEquations(helix.energy_model(), layout)
-    t, s = helix_mesh(helix, length, nodes)
-    y = helix.state(s, layout)
+    length, helix, equations, t, y = _exact_helix(helix, length, nodes, layout)
     phi, z = y[layout.row("phi")], y[layout.row("z")]
     conditions = (
         C.value("kappa1", "start", 0.0)
@@ -80,12 +85,8 @@ def force_axis_problem(helix: Helix, kind: str = "a", length: float | None = Non
 
 
 def _frame_problem(helix: Helix, length: float | None, nodes: int, support: str):
-    length = helix.default_length if length is None else length
-    helix = replace(helix, s0=-length / 2)
     layout = StateLayout(frame=True)
-    equations = RodEquations(helix.energy_model(), layout)
-    t, s = helix_mesh(helix, length, nodes)
-    y = helix.state(s, layout)
+    length, helix, equations, t, y = _exact_helix(helix, length, nodes, layout)
     quat = y[layout.rows("q0", "q1", "q2", "q3")]
     pos = y[layout.rows("X", "Y", "Z")]
     start = C.position("start", tuple(pos[:, 0])) + C.quaternion_norm("start")
