@@ -96,9 +96,10 @@ class Solution:
 
     @property
     def axial_torque(self) -> float:
-        """J = F.S / |F| (conserved)."""
+        """J = F.S / |F| (conserved); NaN where the force vanishes (J is undefined)."""
         obs = self._observables()
-        return float((obs["F_dot_S"] / np.sqrt(obs["F_squared"])).mean())
+        with np.errstate(divide="ignore", invalid="ignore"):
+            return float((obs["F_dot_S"] / np.sqrt(obs["F_squared"])).mean())
 
     @property
     def s3(self) -> float:
