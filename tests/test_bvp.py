@@ -179,3 +179,19 @@ def test_greenhill_critical_twist(support, bracket, expected):
 def test_greenhill_regular_below_critical():
     lin = _greenhill_linearization("clamped")(5.0)
     assert lin.smallest > 1e-3 * lin.singular_values[0]
+
+
+def test_twisted_ring_phase_condition_keeps_closure():
+    """The ring's x closure, replaced by the phase condition, still holds at solutions."""
+    from rodbvp.problems.helix_problems import twisted_ring
+
+    problem, (t, y, p) = twisted_ring(3.0, chi3=1.0, nodes=201)
+    assert "Delta X" not in [c.label for c in problem.conditions]
+    lin = linearize(solution_from_states(problem, t, y, p))
+    assert lin.smallest > 1e-3 * lin.singular_values[0]
+    guess = y.copy()
+    guess[0] += 0.2 * np.sin(4 * np.pi * (t + 0.5))
+    solution = solve(problem, (t, guess, p), tol=1e-6)
+    assert solution.converged, solution.failure
+    X = problem.equations.layout.row("X")
+    assert abs(solution.y[X, -1] - solution.y[X, 0]) < 1e-9
