@@ -114,3 +114,23 @@ def test_bad_config_is_refused(tmp_path):
     with pytest.raises(ConfigError, match="step"):
         run_config(config, out=tmp_path / "out")
     assert main(["run", str(tmp_path / "missing.toml")]) == 2
+
+
+@pytest.mark.slow
+def test_greenhill_buckled_branch_with_phase_condition(tmp_path):
+    """Switching onto the buckled Greenhill rod in the phase-fixed formulation: 60 regular
+    steps, no spurious branch points, and the dropped condition y(L/2) = 0 holds all along."""
+    from rodbvp.problems.straight_rod import greenhill
+
+    folder = run_config("continuation_runs/greenhill_clamped.toml", out=tmp_path, progress=False)
+    points = read_points(folder)
+    buckled = points[points["branch"] == 2]
+    assert len(buckled) == 61
+    assert not (buckled["type"] == "BP").any()
+    assert buckled["amplitude"].max() > 5.0
+    original, _ = greenhill("clamped", 1.0)
+    for point in buckled["point"].iloc[::10]:
+        data = np.load(folder / "solutions" / f"b2_p{point}.npz")
+        full = np.array([data["p"][0], 1.0, data["p"][-1]])
+        residual = original.evaluate_bc(data["y"][:, 0], data["y"][:, -1], full)[0]
+        assert np.abs(residual).max() < 1e-9

@@ -465,7 +465,8 @@ class Continuation:
         return self._branch_count
 
     # -- branch switching --------------------------------------------------------
-    def switch(self, branch: Branch, point: Point, senses: Sequence[float] = (1.0, -1.0)) -> list[Branch]:
+    def switch(self, branch: Branch, point: Point, senses: Sequence[float] = (1.0, -1.0),
+               problem: BoundaryValueProblem | None = None) -> list[Branch]:
         """Continue the bifurcated branch(es) at the branch point ``point`` of ``branch``.
 
         The kernel of the shooting matrix at a BP contains the branch tangent; its part
@@ -473,14 +474,34 @@ class Continuation:
         (rotational symmetry) the transverse part is two-dimensional and both directions
         are copies of each other under the symmetry: we switch along the first.  Each
         sense in ``senses`` starts one new branch.
+
+        ``problem`` continues the new branch in another formulation of the same states and
+        parameters -- one whose phase condition fixes the symmetry that makes every point of
+        a bifurcated branch singular (e.g. :func:`~rodbvp.problems.straight_rod.greenhill`
+        with ``fix_rotation``); the direction is then taken from its kernel at the BP.
         """
-        lin = point.linearization
+        if problem is not None:
+            other = Continuation(problem, self.parameter, self.settings, self.writer, self.progress)
+            other._branch_count, other._weights = self._branch_count, self._weights
+            other._base_nodes = self._base_nodes
+            start = Solution(other.extended, point.solution.t, point.solution.y, point.solution.p,
+                             diagnostics=point.solution.diagnostics)
+            bp = other._analyse(start, point.tangent)
+            bp.type, bp.label = point.type, point.label
+            branches = other._switch_at(branch, point, bp, senses)
+            self._branch_count = other._branch_count
+            return branches
+        return self._switch_at(branch, point, point, senses)
+
+    def _switch_at(self, branch: Branch, point: Point, bp: Point, senses: Sequence[float]) -> list[Branch]:
+        """Switch at ``point`` of ``branch``, with ``bp`` its analysis in this formulation."""
         index = next(i for i, pt in enumerate(branch.points) if pt is point)
         neighbours = [pt for pt in branch.points[max(index - 1, 0):index + 2] if pt is not point]
         tangent = self._scaled(neighbours[-1].u - neighbours[0].u)
         tangent /= np.linalg.norm(tangent)
-        _, _, vt = np.linalg.svd(lin.matrix / self._weights)
-        kernel = vt[-(1 + max(point.kernel_dimension, 1)):].T
+        _, sigma, vt = np.linalg.svd(bp.linearization.matrix / self._weights)
+        singular = int(np.sum(sigma < DOUBLE_KERNEL_RATIO * sigma[0]))
+        kernel = vt[-(1 + max(singular, 1)):].T
         transverse = kernel - np.outer(tangent, tangent @ kernel)
         u, _, _ = np.linalg.svd(transverse, full_matrices=False)
         normal = u[:, 0]
@@ -488,14 +509,14 @@ class Continuation:
         for sense in senses:
             direction = sense * normal
             ds = self.settings.ds
-            solution = self._corrected(point, direction, ds)
+            solution = self._corrected(bp, direction, ds)
             while not solution.converged and ds >= self.settings.ds_min:
                 ds *= self.settings.shrink
-                solution = self._corrected(point, direction, ds)
+                solution = self._corrected(bp, direction, ds)
             if not solution.converged:
                 continue
-            start = Solution(self.extended, point.solution.t, point.solution.y, point.solution.p,
-                             diagnostics=point.solution.diagnostics)
+            start = Solution(self.extended, bp.solution.t, bp.solution.y, bp.solution.p,
+                             diagnostics=bp.solution.diagnostics)
             new_branch = self.run(start, initial_tangent=direction, origin=(branch.id, point.label))
             branches.append(new_branch)
         return branches

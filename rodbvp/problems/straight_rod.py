@@ -39,9 +39,18 @@ def straight_twisted_state(layout: StateLayout, kappa3: float, length: float, t:
 
 
 def greenhill(support: str, twist: float, chi3: float = 1.0, length: float = 1.0,
-              nodes: int = 201) -> tuple[BoundaryValueProblem, tuple]:
+              nodes: int = 201, fix_rotation: bool = False) -> tuple[BoundaryValueProblem, tuple]:
     """Greenhill's problem (``support`` = "clamped" or "hinged") at axial torque
-    s3 = chi3 * twist / length, and the straight solution as (t, y, p)."""
+    s3 = chi3 * twist / length, and the straight solution as (t, y, p).
+
+    The isotropic rod keeps every condition when it is turned about the z axis and its
+    material frame is turned back: buckled states come in circles, and the straight
+    rod's branch point has a double kernel.  ``fix_rotation`` fixes that symmetry with
+    the phase condition kappa1(-L/2) = 0 (the clamp's curvature along x) in place of
+    y(+L/2) = 0, which the symmetry then makes a consequence of the other conditions
+    (checked at every point of the buckled branch in the tests); the branch point is
+    then simple and the buckled branch regular.
+    """
     energy = isotropic_kirchhoff(chi3=chi3)
     layout = StateLayout(frame=True)
     equations = RodEquations(energy, layout)
@@ -58,11 +67,13 @@ def greenhill(support: str, twist: float, chi3: float = 1.0, length: float = 1.0
         conditions = (start + C.value("q3", "start", 0.0)
                       + C.pinned("start", moment=(0.0, 0.0, "M"), axes=())
                       + end + C.spatial_torque("x", "end", 0.0) + C.spatial_torque("y", "end", 0.0))
-        conditions = [c if c.target != (0.0, 0.0, "M") else c for c in conditions]
         parameters = {"nu": nu, "L": length, "M": s3}
         gauges = ("|q(-L/2)| = 1", "q3(-L/2) = 0: rotation of the rod about z")
     else:
         raise ValueError(f"Greenhill support must be 'clamped' or 'hinged', got {support!r}")
+    if fix_rotation:
+        conditions = [c for c in conditions if c.label != "y(end)"] + C.value("kappa1", "start", 0.0)
+        gauges = gauges + ("kappa1(-L/2) = 0: the rotation about z (y(+L/2) = 0 then holds by symmetry)",)
     problem = BoundaryValueProblem(equations, conditions, parameters, name=f"Greenhill {support}",
                                    gauges=gauges)
     t = np.linspace(T_START, T_END, nodes)

@@ -17,6 +17,7 @@ optionally branch switching at the branch points found::
     at = [1]                       # which BPs of branch 1 (1-based), or "all"
     max_steps = 40
     bounds = [0.0, 70.0]
+    problem = {fix_rotation = true}  # optional: builder arguments changed on new branches
 
 The output folder gets points.csv, special_points.csv, solutions/, points.parquet,
 summary.json, summary.txt and bifurcation.png.  A run interrupted before summary.json
@@ -39,7 +40,7 @@ from rodbvp.runs.problems import PROBLEMS
 
 #: Config sections and the keys each may hold (besides problem builder arguments).
 SECTIONS = {"run", "problem", "continuation", "switch", "plot"}
-SWITCH_KEYS = {"at", "senses", "max_steps", "bounds", "ds", "ds_max"}
+SWITCH_KEYS = {"at", "senses", "max_steps", "bounds", "ds", "ds_max", "problem"}
 RUN_KEYS = {"name", "output"}
 PLOT_KEYS = {"x", "y"}
 #: Default output root when neither --out nor [run] output is given.
@@ -143,10 +144,13 @@ def run_config(path: Path | str, out: Path | str | None = None, progress: bool =
     branches = [primary]
     if switch:
         switch_settings = dict(cont)
-        switch_settings.update({k: v for k, v in switch.items() if k not in ("at", "senses")})
+        switch_settings.update({k: v for k, v in switch.items() if k not in ("at", "senses", "problem")})
         engine.settings = settings_from(switch_settings, "switch")
+        other = None
+        if "problem" in switch:
+            other, _ = build_problem({**config["problem"], **switch["problem"]})
         for bp in _switch_targets(primary, switch.get("at", [1])):
-            branches += engine.switch(primary, bp, senses=tuple(switch.get("senses", (1.0,))))
+            branches += engine.switch(primary, bp, senses=tuple(switch.get("senses", (1.0,))), problem=other)
     elapsed = time.perf_counter() - started
     _summarise(folder, name, parameter, branches, elapsed, config.get("plot", {}))
     return folder
