@@ -31,12 +31,14 @@ from typing import Callable, Sequence
 import numpy as np
 from scipy.optimize import brentq, minimize_scalar
 
-from rodbvp.bvp.linearized import DEFAULT_STEPS, linearize
+from rodbvp.bvp.linearized import linearize
 from rodbvp.bvp.problem import T_END, T_START, BoundaryValueProblem
 from rodbvp.bvp.solve import DEFAULT_MAX_NODES, Solution, solve
 from rodbvp.continuation.arclength import ArclengthProblem, continuation_problem, point_vector
 from rodbvp.continuation.branch import BranchWriter
 
+#: Variational steps per point along a branch (see ContinuationSettings.variational_steps).
+CONTINUATION_VARIATIONAL_STEPS = 1500
 #: Points of the grid on which amplitude measures compare shapes.
 AMPLITUDE_POINTS = 201
 #: Brent's tolerance in the arclength when locating special points (relative to ds).
@@ -84,7 +86,10 @@ class ContinuationSettings:
     detect_folds: bool = True
     detect_branch_points: bool = True
     detect_double_kernels: bool = True
-    variational_steps: int = DEFAULT_STEPS
+    #: Runge-Kutta steps of the variational solution at every point (fewer than the
+    #: linearised-problem default: the tests only need its sign and smoothness, and the
+    #: located points keep ~1e-10 relative accuracy)
+    variational_steps: int = CONTINUATION_VARIATIONAL_STEPS
     #: user events: name -> scalar measure of a solution; zeros are labelled UZ
     events: dict[str, Callable[[Solution], float]] = field(default_factory=dict)
     #: user stop predicates: a point for which one returns True ends the branch (EP)
