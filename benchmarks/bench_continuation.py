@@ -12,7 +12,6 @@ from __future__ import annotations
 
 import time
 
-import numpy as np
 from scipy.integrate import solve_bvp
 
 from bench_solve import numpy_rhs
