@@ -18,10 +18,6 @@ from rodbvp.equations.kernels import N_CORE, N_INPUT, NU, _core_point, _workspac
 VALUE, DIFFERENCE, TORQUE, FORCE_MATERIAL, FORCE_MAGNITUDE, AXIAL_TORQUE = 0, 1, 2, 3, 4, 5
 RADIUS, RADIAL_RATE, QUATERNION_NORM, ORIENTATION, SPATIAL_FORCE, SPATIAL_TORQUE = 6, 7, 8, 9, 10, 11
 PLANAR_FORCE, PARAMETER, ROTATION_Z = 12, 13, 14
-#: Kinds that need the intrinsic torque and force at the end.
-_NEEDS_LOADS = (TORQUE, FORCE_MATERIAL, FORCE_MAGNITUDE, AXIAL_TORQUE, RADIUS, RADIAL_RATE,
-                SPATIAL_FORCE, SPATIAL_TORQUE, PLANAR_FORCE)
-
 
 @njit(cache=True, error_model="numpy")
 def _rotation_and_derivative(q, R, dR):

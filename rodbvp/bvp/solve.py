@@ -85,37 +85,39 @@ class Solution:
     def length(self) -> float:
         return self.parameters["L"]
 
-    def _observables(self, t: np.ndarray | None = None) -> dict[str, np.ndarray]:
-        t = np.linspace(T_START, T_END, CHECK_POINTS) if t is None else t
+    def _observables(self, t: np.ndarray) -> dict[str, np.ndarray]:
         return self.problem.equations.observables(self(t), self.nu)
 
     @property
     def force(self) -> float:
         """|F| / k (conserved; mean over the check grid)."""
-        return float(np.sqrt(self._observables()["F_squared"]).mean())
+        return self.loads()["f"]
 
     @property
     def axial_torque(self) -> float:
         """J = F.S / |F| (conserved); NaN where the force vanishes (J is undefined)."""
-        obs = self._observables()
-        with np.errstate(divide="ignore", invalid="ignore"):
-            return float((obs["F_dot_S"] / np.sqrt(obs["F_squared"])).mean())
+        return self.loads()["j"]
 
     @property
     def s3(self) -> float:
         """Scaled axial intrinsic torque S_3 / k at the first end."""
-        return float(self._observables(np.array([T_START]))["S3"][0])
+        return self.loads()["s3"]
 
     @property
     def energy(self) -> float:
         """Elastic energy int F ds (Simpson's rule on the check grid)."""
-        t = np.linspace(T_START, T_END, CHECK_POINTS)
-        return float(simpson(self._observables(t)["energy_density"], x=t) * self.length)
+        return self.loads()["energy"]
 
     def loads(self) -> dict[str, float]:
-        """f = |F|, j = J, nu, energy, s3 and L: the columns of a branch table."""
-        return {"f": self.force, "j": self.axial_torque, "nu": self.nu, "energy": self.energy,
-                "s3": self.s3, "L": self.length}
+        """f = |F|, j = J (NaN where F = 0), nu, energy, s3 (at the first end) and L: the
+        columns of a branch table, from one evaluation of the observables."""
+        t = np.linspace(T_START, T_END, CHECK_POINTS)
+        obs = self._observables(t)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            j = float((obs["F_dot_S"] / np.sqrt(obs["F_squared"])).mean())
+        return {"f": float(np.sqrt(obs["F_squared"]).mean()), "j": j, "nu": self.nu,
+                "energy": float(simpson(obs["energy_density"], x=t) * self.length),
+                "s3": float(obs["S3"][0]), "L": self.length}
 
 
 def check(solution: Solution, tol: float) -> dict[str, float]:
