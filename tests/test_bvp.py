@@ -12,8 +12,8 @@ from rodbvp.bvp.solve import ConvergenceError, solution_from_states, solve
 from rodbvp.energy.models import anisotropic_kirchhoff, isotropic_kirchhoff
 from rodbvp.equations.layout import LayoutError, StateLayout
 from rodbvp.equations.system import RodEquations
-from rodbvp.exact.helix import Helix
-from rodbvp.problems.helix_problems import clamped_helix, force_axis_problem, pinned_helix
+from rodbvp.exact.helix import Helix, _quaternion_product, quaternion_about_z
+from rodbvp.problems.helix_problems import clamped_helix, force_axis_problem, pinned_helix, twisted_ring
 from rodbvp.problems.straight_rod import elastica_load, elastica_pinned, greenhill
 
 GREENHILL_CLAMPED = 2 * 4.493409457909064  # twice the first positive root of tan x = x
@@ -83,23 +83,30 @@ def test_planar_layout_refuses_non_planar_energy():
         RodEquations(anisotropic_kirchhoff(c3=0.2), StateLayout(planar=True))
 
 
-def _all_kinds_problem():
-    """A problem touching every condition kind (counts need not be physical here)."""
-    energy = anisotropic_kirchhoff(chi2=1.3, chi3=0.8, chi13=0.1)
-    layout = StateLayout(cylindrical=True, frame=True)
+def _all_kinds_problem(twist_free: bool = False):
+    """A problem touching every condition kind (counts need not be physical here); a
+    twist-free layout needs a rotationally symmetric energy and carries theta."""
+    if twist_free:
+        energy = isotropic_kirchhoff(chi3=0.8, c3=0.2)
+    else:
+        energy = anisotropic_kirchhoff(chi2=1.3, chi3=0.8, chi13=0.1)
+    layout = StateLayout(cylindrical=True, frame=True, twist_free=twist_free)
     conditions = (C.value("kappa1", "start", 0.1) + C.difference("phi", 0.3) + C.axial_twist("s3")
                   + C.intrinsic_torque(0, "end", 0.2) + C.force_magnitude(0.5, "end") + C.axial_torque("s3")
                   + C.radius("end", 1.0) + C.radial_rate("start") + C.quaternion_norm("end")
                   + C.orientation("end", (0.9, 0.1, 0.2, 0.3), components=(1, 2)) + C.end_rotation("twist")
                   + C.spatial_force("x", 0.1, "end") + C.spatial_torque("z", "start", "s3")
                   + C.hold_parameter("nu", 0.2) + C.position("end", (0.0, 1.0, 2.0), axes=("y",)))
+    if twist_free:
+        conditions += C.value("theta", "start", 0.0)
     params = {"nu": 0.3, "L": 2.0, "s3": 0.4, "twist": 0.7}
     return BoundaryValueProblem(RodEquations(energy, layout), conditions, params,
                                 unknowns=("nu", "s3", "twist", "L"))
 
 
-def test_bc_jacobian_matches_finite_differences(rng):
-    problem = _all_kinds_problem()
+@pytest.mark.parametrize("twist_free", [False, True])
+def test_bc_jacobian_matches_finite_differences(twist_free, rng):
+    problem = _all_kinds_problem(twist_free)
     n = problem.equations.layout.n
     ya, yb = rng.normal(scale=0.7, size=n), rng.normal(scale=0.7, size=n)
     p = np.array([0.3, 0.4, 0.7, 2.0])
@@ -181,11 +188,10 @@ def test_greenhill_regular_below_critical():
     assert lin.smallest > 1e-3 * lin.singular_values[0]
 
 
-def test_twisted_ring_phase_condition_keeps_closure():
+@pytest.mark.parametrize("twist_free", [True, False])
+def test_twisted_ring_phase_condition_keeps_closure(twist_free):
     """The ring's x closure, replaced by the phase condition, still holds at solutions."""
-    from rodbvp.problems.helix_problems import twisted_ring
-
-    problem, (t, y, p) = twisted_ring(3.0, chi3=1.0, nodes=201)
+    problem, (t, y, p) = twisted_ring(3.0, chi3=1.0, nodes=201, twist_free=twist_free)
     assert "Delta X" not in [c.label for c in problem.conditions]
     lin = linearize(solution_from_states(problem, t, y, p))
     assert lin.smallest > 1e-3 * lin.singular_values[0]
@@ -195,3 +201,32 @@ def test_twisted_ring_phase_condition_keeps_closure():
     assert solution.converged, solution.failure
     X = problem.equations.layout.row("X")
     assert abs(solution.y[X, -1] - solution.y[X, 0]) < 1e-9
+
+
+def test_twist_free_ring_is_the_material_frame_ring():
+    """Both formulations of the twisted ring give one rod: the same centreline, the same
+    material frame (q (x) (cos theta/2, 0, 0, sin theta/2)), the same loads."""
+    guess_shift = 0.05
+    solutions = {}
+    for twist_free in (False, True):
+        problem, (t, y, p) = twisted_ring(4.0, chi3=0.8, nodes=201, twist_free=twist_free)
+        guess = y.copy()
+        guess[problem.equations.layout.rows("kappa1", "kappa2")] *= 1 + guess_shift
+        solution = solve(problem, (t, guess, p), tol=1e-8)
+        assert solution.converged, solution.failure
+        solutions[twist_free] = solution
+    t = np.linspace(-0.5, 0.5, 101)
+    material, free = solutions[False], solutions[True]
+    lay_m, lay_f = material.problem.equations.layout, free.problem.equations.layout
+    ym, yf = material(t), free(t)
+    np.testing.assert_allclose(yf[lay_f.rows("X", "Y", "Z")], ym[lay_m.rows("X", "Y", "Z")], atol=1e-8)
+    theta = yf[lay_f.row("theta")]
+    q = _quaternion_product(yf[lay_f.rows("q0", "q1", "q2", "q3")], quaternion_about_z(theta))
+    np.testing.assert_allclose(q, ym[lay_m.rows("q0", "q1", "q2", "q3")], atol=1e-8)
+    for key in ("f", "nu", "energy", "s3"):
+        assert free.loads()[key] == pytest.approx(material.loads()[key], rel=1e-8, abs=1e-10)
+
+
+def test_twist_free_layout_refuses_anisotropic_energy():
+    with pytest.raises(LayoutError, match="twist_free=False"):
+        RodEquations(anisotropic_kirchhoff(chi2=1.2), StateLayout(frame=True, twist_free=True))

@@ -53,6 +53,18 @@ def test_greenhill_runs(config, expected, tmp_path):
     assert bp["kernel_dimension"] == 2
 
 
+def test_michell_ring_run(tmp_path):
+    """Michell's twisted ring: BPs at chi3 kappa3 rho = sqrt(n^2 - 1), n = 2, 3 (twist =
+    kappa3 L = 2 pi sqrt(n^2 - 1) for rho = chi3 = 1), double kernels, found along the circle."""
+    assert main(["run", "continuation_runs/michell_ring.toml", "--out", str(tmp_path), "--quiet"]) == 0
+    special = read_special_points(tmp_path)
+    bps = special[special["type"] == "BP"]
+    np.testing.assert_allclose(bps["value"].to_numpy(), 2 * np.pi * np.sqrt([3.0, 8.0]), rtol=LOCATION_RTOL)
+    assert (bps["kernel_dimension"] == 2).all()
+    # s3 = chi3 kappa3 at the BP, so chi3 kappa3 rho = s3 for the unit ring
+    assert bps["s3"].iloc[0] == pytest.approx(np.sqrt(3.0), rel=LOCATION_RTOL)
+
+
 @pytest.mark.slow
 def test_fold_is_traversed_and_located_without_bp():
     problem, guess = clamped_strip(0.8, nodes=101)

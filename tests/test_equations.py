@@ -7,7 +7,7 @@ from scipy.integrate import solve_ivp
 
 from rodbvp.equations.layout import LayoutError, StateLayout
 from rodbvp.equations.system import RodEquations
-from rodbvp.exact.helix import Helix, matrix_from_quaternion
+from rodbvp.exact.helix import Helix, _quaternion_product, matrix_from_quaternion, quaternion_about_z
 
 from model_zoo import MODELS, PLANAR_MODELS  # noqa: E402
 LAYOUTS = {
@@ -16,7 +16,10 @@ LAYOUTS = {
     "frame": StateLayout(frame=True),
     "both": StateLayout(cylindrical=True, frame=True),
     "planar": StateLayout(planar=True),
+    "twist_free": StateLayout(cylindrical=True, frame=True, twist_free=True),
 }
+#: Twist-free layouts need energies invariant under rotations of the cross section.
+ROTATIONALLY_SYMMETRIC = {name for name, m in MODELS.items() if m.rotationally_symmetric}
 FD_STEP = 1e-6
 JAC_RTOL = 1e-6
 #: Tolerance of the tight reference integrator and of the conservation checks.
@@ -42,6 +45,28 @@ def test_helix_solves_the_compiled_equations(rng):
         assert worst <= 1e-12 * scale, (helix, worst / scale)
 
 
+def test_helix_in_the_twist_free_frame(rng):
+    """Exact helices in a twist-free layout: the equations hold (its rhs against the exact
+    derivative by a fourth-order difference) and the frame turned by theta is the material
+    frame."""
+    layout = StateLayout(frame=True, twist_free=True)
+    for _ in range(10):
+        helix = _random_helix(rng)
+        equations = RodEquations(helix.energy_model(), layout)
+        s = np.linspace(-2.0, 2.0, 4001)
+        h = s[1] - s[0]
+        y = helix.state(s, layout)
+        dy = (y[:, :-4] - 8 * y[:, 1:-3] + 8 * y[:, 3:-1] - y[:, 4:]) / (12 * h)
+        f = equations.rhs(y, helix.tension)[:, 2:-2]
+        scale = max(helix.curvature, abs(helix.kappa3), abs(helix.q), 1 / helix.radius) ** 5
+        assert np.abs(dy - f).max() <= 1e-7 * max(1.0, scale), helix
+        theta = y[layout.row("theta")]
+        q = _quaternion_product(y[layout.rows("q0", "q1", "q2", "q3")], quaternion_about_z(theta))
+        np.testing.assert_allclose(q, helix.frame_quaternion(s), atol=1e-12)
+        res = equations.residuals(y[:, 2:-2], dy, helix.tension)
+        assert max(np.abs(r).max() for r in res.values()) <= 1e-7 * max(1.0, scale), helix
+
+
 def test_helix_residual_detects_a_wrong_tension(rng):
     helix = Helix(alpha=0.8, radius=1.0, chi3=0.7, s3=1.1)
     s = np.linspace(-3, 3, 101)
@@ -65,7 +90,8 @@ def _regular_states(rng, equations, nu, m=9):
     return np.array(columns).T
 
 
-JACOBIAN_CASES = [(m, lay) for m in MODELS for lay in LAYOUTS if lay != "planar" or m in PLANAR_MODELS]
+JACOBIAN_CASES = [(m, lay) for m in MODELS for lay in LAYOUTS
+                  if (lay != "planar" or m in PLANAR_MODELS) and (lay != "twist_free" or m in ROTATIONALLY_SYMMETRIC)]
 
 
 @pytest.mark.parametrize("model, layout", JACOBIAN_CASES)

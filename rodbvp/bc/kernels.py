@@ -38,6 +38,43 @@ def _rotation_and_derivative(q, R, dR):
     dR[2, 2, 0], dR[2, 2, 1], dR[2, 2, 2], dR[2, 2, 3] = 2 * w, -2 * x, -2 * y, 2 * z
 
 
+@njit(cache=True, error_model="numpy", inline="always")
+def _material_quaternion(y, frame_row, twist_row, qm, dqm):
+    """The material frame's quaternion at end state y and its derivative (4, 5) with respect
+    to the quaternion rows and (column 4) the twist angle: q itself in a material layout,
+    q (x) (cos theta/2, 0, 0, sin theta/2) in a twist-free one."""
+    w, x, yy, z = y[frame_row], y[frame_row + 1], y[frame_row + 2], y[frame_row + 3]
+    dqm[:, :] = 0.0
+    if twist_row < 0:
+        qm[0], qm[1], qm[2], qm[3] = w, x, yy, z
+        for c in range(4):
+            dqm[c, c] = 1.0
+        return
+    c_, s_ = np.cos(0.5 * y[twist_row]), np.sin(0.5 * y[twist_row])
+    qm[0], qm[1], qm[2], qm[3] = w * c_ - z * s_, x * c_ + yy * s_, yy * c_ - x * s_, z * c_ + w * s_
+    dqm[0, 0], dqm[0, 3] = c_, -s_
+    dqm[1, 1], dqm[1, 2] = c_, s_
+    dqm[2, 2], dqm[2, 1] = c_, -s_
+    dqm[3, 3], dqm[3, 0] = c_, s_
+    dqm[0, 4] = -0.5 * (w * s_ + z * c_)
+    dqm[1, 4] = 0.5 * (-x * s_ + yy * c_)
+    dqm[2, 4] = -0.5 * (yy * s_ + x * c_)
+    dqm[3, 4] = 0.5 * (-z * s_ + w * c_)
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def _linear_in_material_quaternion(coef, qm, dqm, frame_row, twist_row, jac, r):
+    """sum_c coef[c] qm[c], with its derivatives added to row r of ``jac``."""
+    value = 0.0
+    for c in range(4):
+        value += coef[c] * qm[c]
+        for j in range(4):
+            jac[r, frame_row + j] += coef[c] * dqm[c, j]
+        if twist_row >= 0:
+            jac[r, twist_row] += coef[c] * dqm[c, 4]
+    return value
+
+
 @njit(cache=True, error_model="numpy")
 def evaluate_conditions(ya, yb, p, codes, exps, coefs, ccoef, quad,
                         kinds, ends, index, target_param, target_value, target_sign, extra):
@@ -60,7 +97,9 @@ def evaluate_conditions(ya, yb, p, codes, exps, coefs, ccoef, quad,
     R = np.empty((3, 3))
     dR = np.empty((3, 3, 4))
     q = np.empty(4)
-    frame_row, plane_row = codes[6], codes[7]
+    qm = np.empty(4)
+    dqm = np.empty((4, 5))
+    frame_row, plane_row, twist_row = codes[6], codes[7], codes[8]
     for r in range(k):
         kind = kinds[r]
         y = ya if ends[r] == 0 else yb
@@ -70,6 +109,8 @@ def evaluate_conditions(ya, yb, p, codes, exps, coefs, ccoef, quad,
         grad[:] = 0.0
         uses_core = False
         subtract_target = True
+        if kind == ROTATION_Z or kind == ORIENTATION:
+            _material_quaternion(y, frame_row, twist_row, qm, dqm)
         if kind == ROTATION_Z:
             # component i of conj(t) (x) q with t = (cos a/2, 0, 0, sin a/2): the end frame
             # equals the frame turned by a about z; a is the target (a parameter or a number)
@@ -86,11 +127,10 @@ def evaluate_conditions(ya, yb, p, codes, exps, coefs, ccoef, quad,
             else:
                 coef = (-s_, 0.0, 0.0, c_)
                 dcoef = (-0.5 * c_, 0.0, 0.0, -0.5 * s_)
+            value = _linear_in_material_quaternion(coef, qm, dqm, frame_row, twist_row, jac, r)
             dvalue = 0.0
             for c in range(4):
-                value += coef[c] * y[frame_row + c]
-                dvalue += dcoef[c] * y[frame_row + c]
-                jac[r, frame_row + c] = coef[c]
+                dvalue += dcoef[c] * qm[c]
             if tp >= 0:
                 jp[r, tp] += dvalue
         elif kind == VALUE:
@@ -118,9 +158,7 @@ def evaluate_conditions(ya, yb, p, codes, exps, coefs, ccoef, quad,
                 [-t2, -t3, t0, t1],
                 [-t3, t2, -t1, t0],
             ])
-            for c in range(4):
-                value += rows[i, c] * y[frame_row + c]
-                jac[r, frame_row + c] = rows[i, c]
+            value = _linear_in_material_quaternion(rows[i], qm, dqm, frame_row, twist_row, jac, r)
         else:
             uses_core = True
             for c in range(N_CORE):

@@ -210,6 +210,26 @@ def _frame_jac(q, kappa, dq, dkappa):
 
 
 @njit(cache=True, error_model="numpy", inline="always")
+def _twist_free_terms(core, f, J, want_jac):
+    """Add the frame-rotation terms of a twist-free layout: +kappa_3 J u to u' (rows 0, 1)
+    and +kappa_3 J Pi to Pi' (rows 3, 4), J (u_1, u_2) = (-u_2, u_1); and their derivatives."""
+    k1, k2, k3, P1, P2 = core[0], core[1], core[2], core[3], core[4]
+    f[0] -= k3 * k2
+    f[1] += k3 * k1
+    f[3] -= k3 * P2
+    f[4] += k3 * P1
+    if want_jac:
+        J[0, 1] -= k3
+        J[0, 2] -= k2
+        J[1, 0] += k3
+        J[1, 2] += k1
+        J[3, 4] -= k3
+        J[3, 2] -= P2
+        J[4, 3] += k3
+        J[4, 2] += P1
+
+
+@njit(cache=True, error_model="numpy", inline="always")
 def _gather_core(y, col, codes, core):
     for i in range(N_CORE):
         core[i] = y[codes[i], col] if codes[i] >= 0 else 0.0
@@ -237,10 +257,19 @@ def evaluate_system(y, nu, length, codes, exps, coefs, ccoef, quad, want_jac):
     dfr_k = np.zeros((7, 3))
     kappa = np.empty(3)
     q = np.empty(4)
-    cyl_row, frame_row, plane_row = codes[5], codes[6], codes[7]
+    cyl_row, frame_row, plane_row, twist_row = codes[5], codes[6], codes[7], codes[8]
+    twist_free = twist_row >= 0
+    # the frame's angular velocity: kappa (material frame) or (u_1, u_2, 0) (twist-free)
+    spin_components = 2 if twist_free else 3
     for col in range(m):
         _gather_core(y, col, codes, core)
         _core_point(core, nu, exps, coefs, ccoef, quad, want_jac, work, f, J)
+        if twist_free:
+            _twist_free_terms(core, f, J, want_jac)
+            dydt[twist_row, col] = length * core[2]
+            if want_jac:
+                jac_y[twist_row, codes[2], col] = length
+                jac_p[twist_row, 1, col] = core[2]
         for i in range(N_CORE):
             r = codes[i]
             if r < 0:
@@ -267,7 +296,8 @@ def evaluate_system(y, nu, length, codes, exps, coefs, ccoef, quad, want_jac):
         if frame_row >= 0:
             for i in range(4):
                 q[i] = y[frame_row + i, col]
-            kappa[0], kappa[1], kappa[2] = core[0], core[1], core[2]
+            kappa[0], kappa[1] = core[0], core[1]
+            kappa[2] = 0.0 if twist_free else core[2]
             _frame(q, kappa, fr)
             for i in range(7):
                 dydt[frame_row + i, col] = length * fr[i]
@@ -278,7 +308,7 @@ def evaluate_system(y, nu, length, codes, exps, coefs, ccoef, quad, want_jac):
                 for i in range(7):
                     for jj in range(4):
                         jac_y[frame_row + i, frame_row + jj, col] = length * dfr_q[i, jj]
-                    for jj in range(3):
+                    for jj in range(spin_components):
                         c = codes[jj]
                         if c >= 0:
                             jac_y[frame_row + i, c, col] = length * dfr_k[i, jj]
@@ -300,7 +330,9 @@ def evaluate_system(y, nu, length, codes, exps, coefs, ccoef, quad, want_jac):
 @njit(cache=True, error_model="numpy")
 def observables(y, nu, codes, exps, coefs, ccoef, quad):
     """Rows of :data:`OBSERVABLES` at every mesh point: the material force (eq:vecF), its
-    square and F.S = F J (eq:H1pH2p), the intrinsic torques, F and kappa.S."""
+    square and F.S = F J (eq:H1pH2p), the intrinsic torques, F and kappa.S.  In a
+    twist-free layout the 1, 2 components are those of the twist-free frame (the scalars
+    F^2, F.S, F_3, S_3, F, kappa.S do not depend on the frame)."""
     m = y.shape[1]
     out = np.empty((len(OBSERVABLES), m))
     work = _workspace()
@@ -339,6 +371,13 @@ def equilibrium_residuals(y, dyds, nu, codes, exps, coefs, ccoef, quad):
     for col in range(m):
         _gather_core(y, col, codes, core)
         _gather_core(dyds, col, codes, dcore)
+        if codes[8] >= 0:
+            # twist-free rows: the material derivatives in twist-free components are
+            # u' - kappa_3 J u and Pi' - kappa_3 J Pi
+            dcore[0] += core[2] * core[1]
+            dcore[1] -= core[2] * core[0]
+            dcore[3] += core[2] * core[4]
+            dcore[4] -= core[2] * core[3]
         energy, T, W = _core_point(core, nu, exps, coefs, ccoef, quad, False, work, f, J)
         dS3 = G[2, 0] * dcore[0] + G[2, 1] * dcore[1] + G[2, 2] * dcore[2]
         dS1 = G[0, 0] * dcore[0] + G[0, 1] * dcore[1] + G[0, 2] * dcore[2]

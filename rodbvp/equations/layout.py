@@ -14,6 +14,24 @@ states reconstruct the centerline:
 * ``frame``: a quaternion q of the material frame and the position Y (``def:Streqs``, Y' = e3);
 * ``planar``: motion in the plane normal to e2 (kappa_1 = kappa_3 = 0, S_1' = 0), with the
   tangent angle psi and the position (x, z) -- the Euler elastica.
+
+``twist_free`` (rotationally symmetric energies only) writes the bending variables in the
+twist-free frame instead of the material frame: the frame from which the material frame is
+turned about the tangent by the accumulated twist theta, theta' = kappa_3 (a state).  With
+R(theta) the rotation by theta about the tangent, the twist-free components are
+u = R(theta) (kappa_1, kappa_2) and Pi = R(theta) (S_1', S_2'); the rows "kappa1",
+"kappa2", "dS1", "dS2" then hold u and Pi.  The equations of a rotationally symmetric
+rod are equivariant under that rotation, so u and Pi obey the material-frame equations
+plus the frame-rotation terms
+
+    u' = f_kappa(u, kappa_3, Pi) + kappa_3 J u,    Pi' = f_S'(u, kappa_3, Pi) + kappa_3 J Pi,
+
+(J the quarter turn, J (a, b) = (-b, a)), and the quaternion follows the twist-free frame,
+whose angular velocity is (u_1, u_2, 0); the material frame is q (x) (cos theta/2, 0, 0,
+sin theta/2).  A helix's u turns at its torsion rate (the Bishop frame), a ring's u is
+constant: the twisted ring is then represented exactly by polynomials in s, and its
+discretisation keeps the ring's rotational symmetry (no imperfection at Michell's double
+branch point).
 """
 
 from __future__ import annotations
@@ -41,6 +59,7 @@ class StateLayout:
     cylindrical: bool = False
     frame: bool = False
     planar: bool = False
+    twist_free: bool = False
 
     def __post_init__(self) -> None:
         if self.planar and (self.cylindrical or self.frame):
@@ -48,6 +67,8 @@ class StateLayout:
                 "a planar layout reconstructs with its own tangent angle and (x, z); "
                 "drop cylindrical/frame or drop planar"
             )
+        if self.planar and self.twist_free:
+            raise LayoutError("a planar rod has no twist: drop twist_free or drop planar")
 
     @property
     def names(self) -> tuple[str, ...]:
@@ -59,6 +80,8 @@ class StateLayout:
             names += ["phi", "z"]
         if self.frame:
             names += ["q0", "q1", "q2", "q3", "X", "Y", "Z"]
+        if self.twist_free:
+            names += ["theta"]
         return tuple(names)
 
     @property
@@ -80,12 +103,14 @@ class StateLayout:
     @property
     def codes(self) -> np.ndarray:
         """int64 array: rows of the five core variables (-1: held at zero), then the first
-        row of the cylindrical, frame and planar blocks (-1: absent)."""
+        row of the cylindrical, frame and planar blocks and the row of the twist angle theta
+        of a twist-free layout (-1: absent)."""
         core = [self.names.index(n) if n in self.names else -1 for n in CORE_NAMES]
         cyl = self.names.index("phi") if self.cylindrical else -1
         frame = self.names.index("q0") if self.frame else -1
         plane = self.names.index("psi") if self.planar else -1
-        return np.array(core + [cyl, frame, plane], dtype=np.int64)
+        twist = self.names.index("theta") if self.twist_free else -1
+        return np.array(core + [cyl, frame, plane, twist], dtype=np.int64)
 
     def core(self, y: np.ndarray) -> np.ndarray:
         """The five core variables from states y (n, ...) with absent ones as zeros."""

@@ -31,6 +31,12 @@ class RodEquations:
     def __post_init__(self) -> None:
         if self.layout.planar:
             self._check_planar()
+        if self.layout.twist_free and not self.energy.rotationally_symmetric:
+            raise LayoutError(
+                f"energy {self.energy.name!r} is not invariant under rotations of the cross "
+                "section, so its equations are not equivariant and the twist-free frame does "
+                "not decouple the twist: use twist_free=False (the material frame)"
+            )
         object.__setattr__(self, "_kernel_args", (self.layout.codes, *self.energy.kernel_data()))
 
     def _check_planar(self) -> None:

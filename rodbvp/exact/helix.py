@@ -206,6 +206,9 @@ class Helix:
     def state(self, s: np.ndarray, layout: StateLayout | None = None) -> np.ndarray:
         """The exact helix in the rows of ``layout`` at arclengths s, shape (n, m).
 
+        In a twist-free layout the bending rows and the quaternion are those of the
+        twist-free frame, which coincides with the material frame at s0.
+
         Cylindrical coordinates are about the force axis F/|F|, which is the helix axis
         for f > 0 and its reverse for f < 0 (so phi and z change sign with f).
         """
@@ -228,10 +231,23 @@ class Helix:
             values["z"] = axis_sign * s * np.cos(self.alpha)
         if layout.frame:
             quat = self.frame_quaternion(s)
+            if layout.twist_free:
+                quat = _quaternion_product(quat, quaternion_about_z(-self.accumulated_twist(s)))
             for i in range(4):
                 values[f"q{i}"] = quat[i]
             values["X"], values["Y"], values["Z"] = self.position(s)
+        if layout.twist_free:
+            values["theta"] = self.accumulated_twist(s)
+            back = values["theta"]
+            for a, b in (("kappa1", "kappa2"), ("dS1", "dS2")):
+                values[a], values[b] = (np.cos(back) * values[a] - np.sin(back) * values[b],
+                                        np.sin(back) * values[a] + np.cos(back) * values[b])
         return np.array([values[name] for name in layout.names])
+
+    def accumulated_twist(self, s: np.ndarray) -> np.ndarray:
+        """theta = kappa_3 (s - s0): the material frame's turn about the tangent from the
+        twist-free frame, which coincides with it at s0 (twist-free layouts)."""
+        return self.kappa3 * (np.asarray(s, dtype=float) - self.s0)
 
     def state_derivative(self, s: np.ndarray) -> np.ndarray:
         """d/ds of the five core states of :meth:`state`, exactly, shape (5, m)."""

@@ -132,7 +132,7 @@ def _left_multiply(a: np.ndarray, q: np.ndarray) -> np.ndarray:
 
 
 def twisted_ring(twist: float, chi3: float = 2.0 / 3.0, radius: float = 1.0,
-                 nodes: int = 101) -> tuple[BoundaryValueProblem, tuple]:
+                 nodes: int = 101, twist_free: bool = True) -> tuple[BoundaryValueProblem, tuple]:
     """Michell's problem: a closed isotropic ring whose ends are joined with the cross
     section turned by ``twist`` (the parameter ``twist`` = kappa3 L) about the tangent.
 
@@ -141,10 +141,18 @@ def twisted_ring(twist: float, chi3: float = 2.0 / 3.0, radius: float = 1.0,
     position is periodic and the frame at +L/2 is the first frame turned by ``twist``
     about the common tangent z.  The trivial solution is the circle (a helix of tilt
     pi/2) with s3 = chi3 twist / L.
+
+    With ``twist_free`` (the default) the bending variables and the quaternion are those of
+    the twist-free frame (:class:`~rodbvp.equations.layout.StateLayout`), with the twist
+    angle theta(-L/2) = 0 as one more gauge.  The circle is then constant in u, Pi and
+    kappa_3, so collocation represents it with the ring's rotational symmetry intact; in
+    the material frame (``twist_free=False``) the curvature turns at the rate kappa_3, the
+    discretisation error differs from point to point, acts as an imperfection of the
+    symmetric branch and moves the sigma_min minimum at Michell's point by ~(error)^(2/3).
     """
     length = 2 * np.pi * radius
     helix = Helix(alpha=np.pi / 2, radius=radius, chi3=chi3, s3=chi3 * twist / length, s0=-length / 2)
-    layout = StateLayout(frame=True)
+    layout = StateLayout(frame=True, twist_free=twist_free)
     equations = RodEquations(helix.energy_model(), layout)
     t, s = helix_mesh(helix, length, nodes)
     y = helix.state(s, layout)
@@ -162,10 +170,13 @@ def twisted_ring(twist: float, chi3: float = 2.0 / 3.0, radius: float = 1.0,
     conditions = (C.position("start") + C.quaternion_norm("start") + C.orientation("start")
                   + C.closed(frame_states=(), position_states=("Y", "Z"))
                   + C.end_rotation("twist") + C.value("kappa1", "start", 0.0))
+    gauges = ("position and frame of the first end (rigid motions and the starting point)",
+              "|q(-L/2)| = 1", "kappa1(-L/2) = 0: the rotation about the first tangent (Delta X implied)")
+    if twist_free:
+        conditions += C.value("theta", "start", 0.0)
+        gauges += ("theta(-L/2) = 0: the twist-free frame starts as the material frame",)
     problem = BoundaryValueProblem(
         equations, conditions, {"nu": helix.tension, "L": length, "twist": twist},
-        name="twisted ring",
-        gauges=("position and frame of the first end (rigid motions and the starting point)",
-                "|q(-L/2)| = 1", "kappa1(-L/2) = 0: the rotation about the first tangent (Delta X implied)"),
+        name="twisted ring", gauges=gauges,
     )
     return problem, (t, y, np.array([helix.tension]))
