@@ -12,7 +12,7 @@ from rodbvp.bvp.solve import ConvergenceError, solution_from_states, solve
 from rodbvp.energy.models import anisotropic_kirchhoff, isotropic_kirchhoff
 from rodbvp.equations.layout import LayoutError, StateLayout
 from rodbvp.equations.system import RodEquations
-from rodbvp.exact.helix import Helix, _quaternion_product, quaternion_about_z
+from rodbvp.exact.helix import Helix
 from rodbvp.problems.helix_problems import clamped_helix, force_axis_problem, pinned_helix, twisted_ring
 from rodbvp.problems.straight_rod import elastica_load, elastica_pinned, greenhill
 
@@ -204,8 +204,8 @@ def test_twisted_ring_phase_condition_keeps_closure(twist_free):
 
 
 def test_twist_free_ring_is_the_material_frame_ring():
-    """Both formulations of the twisted ring give one rod: the same centreline, the same
-    material frame (q (x) (cos theta/2, 0, 0, sin theta/2)), the same loads."""
+    """Both formulations of the twisted ring give one rod: the same material-frame states
+    (curvatures, frame, centreline) and the same loads."""
     guess_shift = 0.05
     solutions = {}
     for twist_free in (False, True):
@@ -217,12 +217,9 @@ def test_twist_free_ring_is_the_material_frame_ring():
         solutions[twist_free] = solution
     t = np.linspace(-0.5, 0.5, 101)
     material, free = solutions[False], solutions[True]
-    lay_m, lay_f = material.problem.equations.layout, free.problem.equations.layout
-    ym, yf = material(t), free(t)
-    np.testing.assert_allclose(yf[lay_f.rows("X", "Y", "Z")], ym[lay_m.rows("X", "Y", "Z")], atol=1e-8)
-    theta = yf[lay_f.row("theta")]
-    q = _quaternion_product(yf[lay_f.rows("q0", "q1", "q2", "q3")], quaternion_about_z(theta))
-    np.testing.assert_allclose(q, ym[lay_m.rows("q0", "q1", "q2", "q3")], atol=1e-8)
+    layout, converted = free.problem.equations.layout.material_states(free(t))
+    assert layout == material.problem.equations.layout
+    np.testing.assert_allclose(converted, material(t), atol=1e-8)
     for key in ("f", "nu", "energy", "s3"):
         assert free.loads()[key] == pytest.approx(material.loads()[key], rel=1e-8, abs=1e-10)
 

@@ -95,6 +95,25 @@ def test_user_event_is_located(tmp_path):
     assert "UZ" in set(read_special_points(tmp_path)["type"])
 
 
+def test_branch_is_a_data_frame_like_its_table(tmp_path):
+    """In memory, branch.frame holds the rows written to points.csv, point by point."""
+    problem, guess = elastica_pinned(1.0, nodes=101)
+    engine = Continuation(problem, "P", ContinuationSettings(ds=2.0, ds_max=4.0, max_steps=8, bounds=(0.0, 12.0)),
+                          BranchWriter(tmp_path))
+    branch = engine.run(engine.start_point(guess))
+    frame = branch.frame
+    assert len(frame) == len(branch.points)
+    assert REQUIRED_COLUMNS <= set(frame.columns)
+    stored = read_points(tmp_path)
+    np.testing.assert_allclose(frame["value"], stored["value"], rtol=1e-14)
+    assert list(frame["type"]) == list(stored["type"])
+    bp = frame[frame["type"] == "BP"]
+    assert bp["value"].iloc[0] == pytest.approx(np.pi ** 2, rel=LOCATION_RTOL)
+    assert frame["type"].iloc[-1] == "EP" and frame["value"].iloc[-1] == pytest.approx(12.0)
+    without_disk = Continuation(problem, "P", ContinuationSettings(ds=2.0, ds_max=4.0, max_steps=8, bounds=(0.0, 12.0)))
+    assert len(without_disk.run(without_disk.start_point(guess)).frame) == len(frame)
+
+
 def test_interrupted_branch_resumes(tmp_path):
     problem, guess = elastica_pinned(1.0, nodes=101)
     first = Continuation(problem, "P", ContinuationSettings(ds=1.0, ds_max=5.0, max_steps=6,

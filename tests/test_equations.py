@@ -7,7 +7,7 @@ from scipy.integrate import solve_ivp
 
 from rodbvp.equations.layout import LayoutError, StateLayout
 from rodbvp.equations.system import RodEquations
-from rodbvp.exact.helix import Helix, _quaternion_product, matrix_from_quaternion, quaternion_about_z
+from rodbvp.exact.helix import Helix, quaternion_product, matrix_from_quaternion, quaternion_about_z
 
 from model_zoo import MODELS, PLANAR_MODELS  # noqa: E402
 LAYOUTS = {
@@ -61,7 +61,7 @@ def test_helix_in_the_twist_free_frame(rng):
         scale = max(helix.curvature, abs(helix.kappa3), abs(helix.q), 1 / helix.radius) ** 5
         assert np.abs(dy - f).max() <= 1e-7 * max(1.0, scale), helix
         theta = y[layout.row("theta")]
-        q = _quaternion_product(y[layout.rows("q0", "q1", "q2", "q3")], quaternion_about_z(theta))
+        q = quaternion_product(y[layout.rows("q0", "q1", "q2", "q3")], quaternion_about_z(theta))
         np.testing.assert_allclose(q, helix.frame_quaternion(s), atol=1e-12)
         res = equations.residuals(y[:, 2:-2], dy, helix.tension)
         assert max(np.abs(r).max() for r in res.values()) <= 1e-7 * max(1.0, scale), helix

@@ -21,6 +21,7 @@ from dataclasses import dataclass
 
 import numpy as np
 from numba import njit
+from scipy.interpolate import CubicSpline
 
 from rodbvp.bvp.problem import T_END, T_START
 from rodbvp.bvp.solve import Solution
@@ -79,7 +80,10 @@ class Linearization:
         if self.history is None:
             raise ValueError("linearize(..., record=True) is needed for perturbation()")
         along = self.history @ direction  # (len(self.t), n)
-        return np.array([np.interp(t, self.t, along[:, i]) for i in range(self.n_states)])
+        # a cubic spline keeps the interpolation error (~h^4) below the collocation
+        # tolerances; linear interpolation (~h^2 = 4e-7 for 1500 steps) would not, and a
+        # predictor with a kinked error costs the corrector mesh refinements
+        return CubicSpline(self.t, along, axis=0)(t).T
 
     @property
     def smallest(self) -> float:

@@ -51,6 +51,8 @@ class Solution:
     diagnostics: dict = field(default_factory=dict)
     converged: bool = True
     failure: str = ""
+    #: solve_bvp's RMS relative residual on each mesh interval (None for unsolved states)
+    interval_residuals: np.ndarray | None = None
 
     def __post_init__(self) -> None:
         # cubic Hermite interpolant with the ODE's own slopes (solve_bvp's sol is the same)
@@ -182,7 +184,8 @@ def solve(problem: BoundaryValueProblem, guess, tol: float = DEFAULT_TOL,
                        max_nodes=max_nodes, fun_jac=problem.fun_jac, bc_jac=problem.bc_jac,
                        verbose=verbose)
     p_out = result.p if result.p is not None else np.zeros(0)
-    solution = Solution(problem, result.x, result.y, p_out, result.status, result.message, result.niter)
+    solution = Solution(problem, result.x, result.y, p_out, result.status, result.message, result.niter,
+                        interval_residuals=result.rms_residuals)
     solution.diagnostics = check(solution, tol)
     failure = "" if result.success else f"solve_bvp: {result.message}"
     if solution.failure:

@@ -25,17 +25,18 @@ disk as it is accepted (:mod:`rodbvp.continuation.branch`).
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from typing import Callable, Sequence
 
 import numpy as np
+import pandas as pd
 from scipy.optimize import brentq, minimize_scalar
 
 from rodbvp.bvp.linearized import linearize
 from rodbvp.bvp.problem import T_END, T_START, BoundaryValueProblem
 from rodbvp.bvp.solve import DEFAULT_MAX_NODES, Solution, solve
 from rodbvp.continuation.arclength import ArclengthProblem, continuation_problem, point_vector
-from rodbvp.continuation.branch import BranchWriter
+from rodbvp.continuation.branch import BASE_COLUMNS, BranchWriter
 
 #: Variational steps per point along a branch (see ContinuationSettings.variational_steps).
 CONTINUATION_VARIATIONAL_STEPS = 1500
@@ -134,6 +135,18 @@ class Branch:
     offset: int = 0
     #: special points that were detected but could not be located, and why
     warnings: list[str] = field(default_factory=list)
+    #: the table rows of ``points``, as written to points.csv
+    rows: list[dict] = field(default_factory=list)
+
+    @property
+    def frame(self) -> pd.DataFrame:
+        """The branch as a table: one row per point, the columns of points.csv
+        (:data:`~rodbvp.continuation.branch.BASE_COLUMNS`, then parameters, amplitude
+        measures, test functions and events); the solutions are ``points[i].solution``."""
+        table = pd.DataFrame(self.rows)
+        if table.empty:
+            return pd.DataFrame(columns=list(BASE_COLUMNS))
+        return table[[c for c in BASE_COLUMNS if c in table] + [c for c in table if c not in BASE_COLUMNS]]
 
     @property
     def special_points(self) -> list[Point]:
@@ -177,10 +190,7 @@ class Continuation:
         return self._as_extended(solution)
 
     def _as_extended(self, solution: Solution) -> Solution:
-        out = Solution(self.extended, solution.t, solution.y, solution.p, solution.status,
-                       solution.message, solution.niter, solution.diagnostics,
-                       solution.converged, solution.failure)
-        return out
+        return replace(solution, problem=self.extended)
 
     def _analyse(self, solution: Solution, previous_tangent: np.ndarray | None,
                  orientation: float = 1.0) -> Point:
@@ -201,19 +211,28 @@ class Continuation:
                      events=events, linearization=lin)
 
     def _mesh(self, solution: Solution) -> np.ndarray:
-        """The solution's mesh, coarsened by halves while the residual leaves room.
+        """The solution's mesh with nodes removed where the residual leaves room.
 
-        solve_bvp only ever adds nodes; after a hard step the mesh would stay dense for
-        the rest of the branch.  Halving the nodes multiplies the collocation residual by
-        about 2^3, so a mesh is halved while 8^k times the residual stays below the
-        tolerance and more than the problem's initial nodes remain.
+        solve_bvp only ever adds nodes; after a hard stretch of branch the mesh would stay
+        dense for the rest of it.  Merging two neighbouring intervals doubles the local
+        step, which multiplies their collocation residual by about 2^3; the node between
+        two intervals is dropped when both their residuals stay below COARSENING_SAFETY
+        x tol after that growth.  Every other node at most is dropped, so the mesh at most
+        halves per step, and never below the problem's initial node count.
         """
         t = solution.t
-        residual = solution.diagnostics.get("ode_residual", np.inf)
-        while t.size > 2 * self._base_nodes and residual * COARSENING_GAIN < COARSENING_SAFETY * self.settings.tol:
-            t = np.append(t[:-1:2], t[-1])
-            residual *= COARSENING_GAIN
-        return t
+        residuals = solution.interval_residuals
+        if residuals is None or t.size <= self._base_nodes:
+            return t
+        room = residuals * COARSENING_GAIN < COARSENING_SAFETY * self.settings.tol
+        keep = np.ones(t.size, dtype=bool)
+        mergeable = np.flatnonzero(room[:-1] & room[1:]) + 1  # interior nodes between two roomy intervals
+        # in each run of consecutive candidates drop every other node, from the run's first
+        run_start = np.maximum.accumulate(np.where(np.diff(mergeable, prepend=-2) != 1, mergeable, 0))
+        mergeable = mergeable[(mergeable - run_start) % 2 == 0]
+        budget = t.size - self._base_nodes
+        keep[mergeable[:budget]] = False
+        return t[keep]
 
     def _predict(self, point: Point, direction: np.ndarray, ds: float, careful: bool = False):
         """u + ds W^-1 t, with the states predicted by the variational solution."""
@@ -265,18 +284,20 @@ class Continuation:
 
     def _record(self, branch: Branch, point: Point, step: int) -> None:
         branch.points.append(point)
-        if self.writer is None:
-            return
-        sol = point.solution
         row = self._row(branch, point, step, branch.offset + len(branch.points) - 1)
-        self.writer.write(row, sol.t, sol.y, sol.p, self.extended.parameter_names, self.extended.unknowns)
+        branch.rows.append(row)
+        if self.writer is not None:
+            sol = point.solution
+            self.writer.write(row, sol.t, sol.y, sol.p, self.extended.parameter_names, self.extended.unknowns)
 
     def _mark_endpoint(self, branch: Branch, step: int) -> None:
         """Label the last stored point EP (its row in points.csv stays as written; the
-        labelled copy goes to special_points.csv)."""
+        labelled copy goes to special_points.csv and replaces the in-memory row)."""
         point = self._label(branch.points[-1], "EP")
+        row = self._row(branch, point, step, branch.offset + len(branch.points) - 1)
+        branch.rows[-1] = row
         if self.writer is not None:
-            self.writer.mark(self._row(branch, point, step, branch.offset + len(branch.points) - 1))
+            self.writer.mark(row)
 
     def _label(self, point: Point, kind: str) -> Point:
         point.type = kind

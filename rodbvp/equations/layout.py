@@ -36,9 +36,11 @@ branch point).
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
+
+from rodbvp.equations.rotations import quaternion_about_z, quaternion_product
 
 #: Names of the core variables, in kernel order.
 CORE_NAMES = ("kappa1", "kappa2", "kappa3", "dS1", "dS2")
@@ -120,3 +122,25 @@ class StateLayout:
             if name in self.names:
                 out[i] = y[self.names.index(name)]
         return out
+
+    def material_states(self, y: np.ndarray) -> tuple["StateLayout", np.ndarray]:
+        """The states y (n, m) of this layout in the material frame: (its material-frame
+        layout, states).  A twist-free layout's bending rows are turned back by theta, its
+        quaternion turned by theta about e3, and theta dropped; other layouts are returned
+        as they are."""
+        if not self.twist_free:
+            return self, np.asarray(y)
+        y = np.asarray(y, dtype=float)
+        material = replace(self, twist_free=False)
+        out = np.empty((material.n,) + y.shape[1:])
+        for name in material.names:
+            out[material.row(name)] = y[self.row(name)]
+        theta = y[self.row("theta")]
+        c, s = np.cos(theta), np.sin(theta)
+        for a, b in (("kappa1", "kappa2"), ("dS1", "dS2")):
+            ua, ub = y[self.row(a)], y[self.row(b)]
+            out[material.row(a)], out[material.row(b)] = c * ua + s * ub, -s * ua + c * ub
+        if self.frame:
+            quat = self.rows("q0", "q1", "q2", "q3")
+            out[material.rows("q0", "q1", "q2", "q3")] = quaternion_product(y[quat], quaternion_about_z(theta))
+        return material, out

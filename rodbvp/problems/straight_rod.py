@@ -1,7 +1,8 @@
 """Classical problems whose trivial solution is straight: Greenhill's twisted rod and the
 planar Euler elastica.
 
-Greenhill (frame formulation, isotropic rod along z, states kappa, S', q, Y; unknown nu):
+Greenhill (frame formulation, isotropic rod along z, states kappa, S', q, Y and, in the
+default twist-free layout, theta; unknown nu):
 
 * clamped: both ends clamped in orientation, the second turned by the parameter
   ``twist`` about z; the second end on the z axis but free to slide along it under the
@@ -29,17 +30,21 @@ from rodbvp.exact.helix import quaternion_about_z
 
 
 def straight_twisted_state(layout: StateLayout, kappa3: float, length: float, t: np.ndarray) -> np.ndarray:
-    """The straight rod along z from the origin with uniform twist kappa3."""
+    """The straight rod along z from the origin with uniform twist kappa3 (in a twist-free
+    layout the frame does not turn and theta = kappa3 s carries the twist)."""
     s = length * (t - T_START)
     y = np.zeros((layout.n, t.size))
     y[layout.row("kappa3")] = kappa3
-    y[layout.rows("q0", "q1", "q2", "q3")] = quaternion_about_z(kappa3 * s)
+    y[layout.rows("q0", "q1", "q2", "q3")] = quaternion_about_z((0.0 if layout.twist_free else kappa3) * s)
+    if layout.twist_free:
+        y[layout.row("theta")] = kappa3 * s
     y[layout.row("Z")] = s
     return y
 
 
 def greenhill(support: str, twist: float, chi3: float = 1.0, length: float = 1.0,
-              nodes: int = 201, fix_rotation: bool = False) -> tuple[BoundaryValueProblem, tuple]:
+              nodes: int = 201, fix_rotation: bool = False,
+              twist_free: bool = True) -> tuple[BoundaryValueProblem, tuple]:
     """Greenhill's problem (``support`` = "clamped" or "hinged") at axial torque
     s3 = chi3 * twist / length, and the straight solution as (t, y, p).
 
@@ -50,9 +55,13 @@ def greenhill(support: str, twist: float, chi3: float = 1.0, length: float = 1.0
     y(+L/2) = 0, which the symmetry then makes a consequence of the other conditions
     (checked at every point of the buckled branch in the tests); the branch point is
     then simple and the buckled branch regular.
+
+    With ``twist_free`` (the default) the rod is written in the twist-free frame, with
+    theta(-L/2) = 0 as one more gauge: the straight rod's frame then does not turn (its
+    twist is in theta), so the mesh resolves the bending only, not the twist.
     """
     energy = isotropic_kirchhoff(chi3=chi3)
-    layout = StateLayout(frame=True)
+    layout = StateLayout(frame=True, twist_free=twist_free)
     equations = RodEquations(energy, layout)
     kappa3 = twist / length
     s3 = chi3 * kappa3
@@ -71,6 +80,9 @@ def greenhill(support: str, twist: float, chi3: float = 1.0, length: float = 1.0
         gauges = ("|q(-L/2)| = 1", "q3(-L/2) = 0: rotation of the rod about z")
     else:
         raise ValueError(f"Greenhill support must be 'clamped' or 'hinged', got {support!r}")
+    if twist_free:
+        conditions = conditions + C.value("theta", "start", 0.0)
+        gauges = gauges + ("theta(-L/2) = 0: the twist-free frame starts as the material frame",)
     if fix_rotation:
         conditions = [c for c in conditions if c.label != "y(end)"] + C.value("kappa1", "start", 0.0)
         gauges = gauges + ("kappa1(-L/2) = 0: the rotation about z (y(+L/2) = 0 then holds by symmetry)",)
