@@ -13,9 +13,9 @@ from __future__ import annotations
 import time
 
 import numpy as np
+from bench_solve import numpy_rhs
 from scipy.integrate import solve_bvp
 
-from bench_solve import numpy_rhs
 from rodbvp.continuation.engine import Continuation, ContinuationSettings
 from rodbvp.problems.straight_rod import greenhill
 

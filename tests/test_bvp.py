@@ -13,7 +13,12 @@ from rodbvp.energy.models import anisotropic_kirchhoff, isotropic_kirchhoff
 from rodbvp.equations.layout import LayoutError, StateLayout
 from rodbvp.equations.system import RodEquations
 from rodbvp.exact.helix import Helix
-from rodbvp.problems.helix_problems import clamped_helix, force_axis_problem, pinned_helix, twisted_ring
+from rodbvp.problems.helix_problems import (
+    clamped_helix,
+    force_axis_problem,
+    pinned_helix,
+    twisted_ring,
+)
 from rodbvp.problems.straight_rod import elastica_load, elastica_pinned, greenhill
 
 GREENHILL_CLAMPED = 2 * 4.493409457909064  # twice the first positive root of tan x = x

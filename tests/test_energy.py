@@ -2,6 +2,7 @@
 
 import numpy as np
 import pytest
+from model_zoo import MODELS
 
 from rodbvp.energy.models import (
     EnergyModelError,
@@ -11,7 +12,6 @@ from rodbvp.energy.models import (
     model_from_config,
 )
 
-from model_zoo import MODELS  # noqa: E402
 FD_STEP = 1e-6
 FD_RTOL = 1e-6
 

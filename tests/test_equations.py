@@ -3,13 +3,18 @@ are conserved, and the two reconstructions agree."""
 
 import numpy as np
 import pytest
+from model_zoo import MODELS, PLANAR_MODELS
 from scipy.integrate import solve_ivp
 
 from rodbvp.equations.layout import LayoutError, StateLayout
 from rodbvp.equations.system import RodEquations
-from rodbvp.exact.helix import Helix, quaternion_product, matrix_from_quaternion, quaternion_about_z
+from rodbvp.exact.helix import (
+    Helix,
+    matrix_from_quaternion,
+    quaternion_about_z,
+    quaternion_product,
+)
 
-from model_zoo import MODELS, PLANAR_MODELS  # noqa: E402
 LAYOUTS = {
     "core": StateLayout(),
     "cylindrical": StateLayout(cylindrical=True),

@@ -78,7 +78,7 @@ def test_E1_rhs_residual_with_paper_and_corrected_tension(rng):
                   s3=rng.choice([-1, 1]) * rng.uniform(1.5, 3.0), c3=rng.uniform(0.2, 0.5))
         eq = _equations(h)
         y, exact = h.state(s), h.state_derivative(s)
-        residual = lambda nu: np.abs(eq.rhs(y, nu) - exact).max()  # noqa: E731
+        residual = lambda nu: np.abs(eq.rhs(y, nu) - exact).max()
         corrected = h.zeta + h.s3 ** 2 / (2 * h.chi3) + h.c3 * h.s3
         paper = h.zeta + h.s3 / (2 * h.chi3)
         c3_free = h.zeta + h.s3 ** 2 / (2 * h.chi3)             # the anisotropic section's form
@@ -430,7 +430,7 @@ FIG11_FAMILIES = {"I n=1": 0.5, "I n=2": 1.0, "II n=1": 0.25, "II n=3": 0.75,
 @pytest.mark.parametrize("family", list(FIG11_FAMILIES))
 def test_E10_fig11_limits(family):
     r, rho, chi3 = FIG11_FAMILIES[family], 1.7, 2 / 3               # r = q rho0
-    helix = lambda a: Helix(a, radius=rho, chi3=chi3, s3=chi3 * (r + np.sin(2 * a) / 2) / rho)  # noqa: E731
+    helix = lambda a: Helix(a, radius=rho, chi3=chi3, s3=chi3 * (r + np.sin(2 * a) / 2) / rho)
     # the zeroth order is an equilibrium of the anisotropic model at chi2 = 1, with the same loads
     h = helix(0.9)
     eqa = RodEquations(anisotropic_kirchhoff(chi2=1.0, chi3=chi3), CORE)

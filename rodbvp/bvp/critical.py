@@ -10,8 +10,8 @@ minimum is located to the precision of the parameter, not its square root).
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
-from typing import Callable
 
 import numpy as np
 from scipy.optimize import brentq, minimize_scalar

@@ -8,8 +8,8 @@ build unless #states + #unknowns = #conditions.
 
 from __future__ import annotations
 
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
-from typing import Mapping, Sequence
 
 import numpy as np
 
@@ -79,7 +79,7 @@ class BoundaryValueProblem:
             full[self.unknown_index] = p_unknown
         return full
 
-    def with_parameters(self, **values: float) -> "BoundaryValueProblem":
+    def with_parameters(self, **values: float) -> BoundaryValueProblem:
         """The same problem with some parameter values (held values or guesses) changed."""
         unknown = set(values) - set(self.parameter_names)
         if unknown:
@@ -87,7 +87,7 @@ class BoundaryValueProblem:
         return BoundaryValueProblem(self.equations, self.conditions, {**self.parameters, **values},
                                     self.unknowns, self.name, self.gauges, self.free_dimension)
 
-    def with_unknowns(self, unknowns: Sequence[str], free_dimension: int = 0) -> "BoundaryValueProblem":
+    def with_unknowns(self, unknowns: Sequence[str], free_dimension: int = 0) -> BoundaryValueProblem:
         """The same problem with other unknowns, leaving ``free_dimension`` conditions to a wrapper."""
         return BoundaryValueProblem(self.equations, self.conditions, self.parameters, tuple(unknowns),
                                     self.name, self.gauges, free_dimension)

@@ -32,7 +32,7 @@ CHECK_FACTOR = 1e3
 class ConvergenceError(RuntimeError):
     """solve_bvp failed, or its result failed a check; the message says which and what to try."""
 
-    def __init__(self, message: str, solution: "Solution | None" = None) -> None:
+    def __init__(self, message: str, solution: Solution | None = None) -> None:
         super().__init__(message)
         self.solution = solution
 

@@ -25,8 +25,8 @@ disk as it is accepted (:mod:`rodbvp.continuation.branch`).
 
 from __future__ import annotations
 
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field, replace
-from typing import Callable, Sequence
 
 import numpy as np
 import pandas as pd
@@ -35,7 +35,11 @@ from scipy.optimize import brentq, minimize_scalar
 from rodbvp.bvp.linearized import linearize
 from rodbvp.bvp.problem import T_END, T_START, BoundaryValueProblem
 from rodbvp.bvp.solve import DEFAULT_MAX_NODES, Solution, solve
-from rodbvp.continuation.arclength import ArclengthProblem, continuation_problem, point_vector
+from rodbvp.continuation.arclength import (
+    ArclengthProblem,
+    continuation_problem,
+    point_vector,
+)
 from rodbvp.continuation.branch import BASE_COLUMNS, BranchWriter
 
 #: Variational steps per point along a branch (see ContinuationSettings.variational_steps).
@@ -192,9 +196,11 @@ class Continuation:
     def _as_extended(self, solution: Solution) -> Solution:
         return replace(solution, problem=self.extended)
 
-    def _analyse(self, solution: Solution, previous_tangent: np.ndarray | None,
-                 orientation: float = 1.0) -> Point:
-        """Tangent, test functions and the recorded variational solution at a point."""
+    def analyse(self, solution: Solution, previous_tangent: np.ndarray | None,
+                orientation: float = 1.0) -> Point:
+        """The point of a solution of the extended problem: its tangent (oriented along
+        ``previous_tangent``, or by ``orientation`` without one), test functions, events
+        and the recorded variational solution (also used to re-analyse stored points)."""
         lin = linearize(solution, steps=self.settings.variational_steps, record=True)
         scaled = lin.matrix / self._weights  # the shooting matrix in v = W u
         _, _, vt = np.linalg.svd(scaled)
@@ -312,11 +318,11 @@ class Continuation:
             solution = self._corrected(origin, origin.tangent, delta, careful=True)
             if not solution.converged:
                 raise RuntimeError(solution.failure)
-            cache[delta] = self._analyse(solution, origin.tangent)
+            cache[delta] = self.analyse(solution, origin.tangent)
             return measure(cache[delta])
 
         delta = brentq(at, 0.0, ds, xtol=LOCATE_XTOL * max(ds, 1.0), rtol=4 * np.finfo(float).eps)
-        point = cache.get(delta) or self._analyse(self._corrected(origin, origin.tangent, delta, careful=True), origin.tangent)
+        point = cache.get(delta) or self.analyse(self._corrected(origin, origin.tangent, delta, careful=True), origin.tangent)
         point.ds = delta
         return point
 
@@ -327,7 +333,7 @@ class Continuation:
             solution = self._corrected(origin, origin.tangent, delta, careful=True)
             if not solution.converged:
                 return np.inf
-            cache[delta] = self._analyse(solution, origin.tangent)
+            cache[delta] = self.analyse(solution, origin.tangent)
             return cache[delta].sigma
 
         grid = np.linspace(0.0, span, MINIMUM_SAMPLES + 2)
@@ -336,7 +342,7 @@ class Continuation:
         result = minimize_scalar(at, bracket=(grid[best - 1], grid[best], grid[best + 1]),
                                  method="brent", tol=LOCATE_XTOL)
         delta = float(result.x)
-        point = cache.get(delta) or self._analyse(self._corrected(origin, origin.tangent, delta, careful=True), origin.tangent)
+        point = cache.get(delta) or self.analyse(self._corrected(origin, origin.tangent, delta, careful=True), origin.tangent)
         point.ds = delta
         return point
 
@@ -393,7 +399,7 @@ class Continuation:
         parameter, or along ``initial_tangent`` (branch switching)."""
         branch = Branch(self._next_branch_id() if branch_id is None else branch_id, self.parameter, origin=origin)
         self._set_scales(start, keep=initial_tangent is not None)
-        first = self._analyse(start, initial_tangent, orientation=direction)
+        first = self.analyse(start, initial_tangent, orientation=direction)
         if initial_tangent is not None:
             first.tangent = initial_tangent / np.linalg.norm(initial_tangent)
         self._record(branch, self._label(first, "EP"), 0)
@@ -416,7 +422,7 @@ class Continuation:
         hint = self._scaled(point_vector(last.y, last.p) - point_vector(before.y, before.p))
         branch = Branch(branch_id, self.parameter, offset=int(rows["point"].iloc[-1]) + 1)
         self._branch_count = max(self._branch_count, branch_id)
-        current = self._analyse(last, hint)
+        current = self.analyse(last, hint)
         current.ds = float(rows["ds"].iloc[-1])
         return self._continue(branch, current, step=int(rows["step"].iloc[-1]), switched=False)
 
@@ -438,7 +444,7 @@ class Continuation:
         try:
             while step < last_step:
                 solution = self._corrected(current, current.tangent, ds)
-                new = self._analyse(solution, current.tangent) if solution.converged else None
+                new = self.analyse(solution, current.tangent) if solution.converged else None
                 turned = new is not None and float(new.tangent @ current.tangent) < np.cos(s.max_turn)
                 if new is None or turned:
                     ds *= s.shrink
@@ -460,7 +466,7 @@ class Continuation:
                 lo, hi = s.bounds
                 if not lo <= new.parameter <= hi:
                     bound = hi if new.parameter > hi else lo
-                    end = self._locate_root(current, ds, lambda pt: pt.parameter - bound)
+                    end = self._locate_root(current, ds, lambda pt, bound=bound: pt.parameter - bound)
                     self._record(branch, self._label(end, "EP"), step)
                     branch.stop_reason = f"{self.parameter} reached the bound {bound:g}"
                     break
@@ -512,7 +518,7 @@ class Continuation:
             other._base_nodes = self._base_nodes
             start = Solution(other.extended, point.solution.t, point.solution.y, point.solution.p,
                              diagnostics=point.solution.diagnostics)
-            bp = other._analyse(start, point.tangent)
+            bp = other.analyse(start, point.tangent)
             bp.type, bp.label = point.type, point.label
             branches = other._switch_at(branch, point, bp, senses)
             self._branch_count = other._branch_count

@@ -14,8 +14,8 @@ and the Hamiltonian of ``def:piHam`` is H = -F.
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from dataclasses import dataclass, field
-from typing import Mapping
 
 import numpy as np
 
@@ -182,7 +182,7 @@ class EnergyModel:
         F, Fr = self.density(kappa), self.density(rotated)
         return bool(np.allclose(F, Fr, rtol=_SYMMETRY_RTOL, atol=_SYMMETRY_RTOL * np.abs(F).max()))
 
-    def __add__(self, other: "EnergyModel") -> "EnergyModel":
+    def __add__(self, other: EnergyModel) -> EnergyModel:
         terms = dict(self.terms)
         for exponent, coef in other.terms.items():
             terms[exponent] = terms.get(exponent, 0.0) + coef

@@ -342,7 +342,7 @@ def observables(y, nu, codes, exps, coefs, ccoef, quad):
     J = np.zeros((N_CORE, N_INPUT))
     for col in range(m):
         _gather_core(y, col, codes, core)
-        energy, T, W = _core_point(core, nu, exps, coefs, ccoef, quad, False, work, f, J)
+        energy = _core_point(core, nu, exps, coefs, ccoef, quad, False, work, f, J)[0]
         out[0, col], out[1, col], out[2, col] = Fvec[0], Fvec[1], Fvec[2]
         out[3, col] = Fvec[0] ** 2 + Fvec[1] ** 2 + Fvec[2] ** 2
         out[4, col] = Fvec[0] * S[0] + Fvec[1] * S[1] + Fvec[2] * S[2]
@@ -378,7 +378,7 @@ def equilibrium_residuals(y, dyds, nu, codes, exps, coefs, ccoef, quad):
             dcore[1] -= core[2] * core[0]
             dcore[3] += core[2] * core[4]
             dcore[4] -= core[2] * core[3]
-        energy, T, W = _core_point(core, nu, exps, coefs, ccoef, quad, False, work, f, J)
+        T = _core_point(core, nu, exps, coefs, ccoef, quad, False, work, f, J)[1]
         dS3 = G[2, 0] * dcore[0] + G[2, 1] * dcore[1] + G[2, 2] * dcore[2]
         dS1 = G[0, 0] * dcore[0] + G[0, 1] * dcore[1] + G[0, 2] * dcore[2]
         dS2 = G[1, 0] * dcore[0] + G[1, 1] * dcore[1] + G[1, 2] * dcore[2]

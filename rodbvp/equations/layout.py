@@ -123,7 +123,7 @@ class StateLayout:
                 out[i] = y[self.names.index(name)]
         return out
 
-    def material_states(self, y: np.ndarray) -> tuple["StateLayout", np.ndarray]:
+    def material_states(self, y: np.ndarray) -> tuple[StateLayout, np.ndarray]:
         """The states y (n, m) of this layout in the material frame: (its material-frame
         layout, states).  A twist-free layout's bending rows are turned back by theta, its
         quaternion turned by theta about e3, and theta dropped; other layouts are returned

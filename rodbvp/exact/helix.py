@@ -67,7 +67,7 @@ class Helix:
 
     @classmethod
     def from_kappa3(cls, alpha: float, kappa3: float, radius: float = 1.0,
-                    chi3: float = 2.0 / 3.0, c3: float = 0.0, s0: float = 0.0) -> "Helix":
+                    chi3: float = 2.0 / 3.0, c3: float = 0.0, s0: float = 0.0) -> Helix:
         """The helix with twist kappa3 (s3 = chi3 (kappa3 - c3))."""
         return cls(alpha=alpha, radius=radius, chi3=chi3, s3=chi3 * (kappa3 - c3), c3=c3, s0=s0)
 

@@ -7,8 +7,8 @@ from pathlib import Path
 import matplotlib
 
 matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-import pandas as pd  # noqa: E402
+import matplotlib.pyplot as plt
+import pandas as pd
 
 #: Marker per special-point type.
 MARKERS = {"BP": ("o", "tab:red"), "LP": ("s", "tab:green"), "UZ": ("^", "tab:purple"), "EP": ("x", "k")}

@@ -3,10 +3,15 @@ keyword arguments."""
 
 from __future__ import annotations
 
-from typing import Callable
+from collections.abc import Callable
 
 from rodbvp.exact.helix import Helix
-from rodbvp.problems.helix_problems import clamped_helix, force_axis_problem, pinned_helix, twisted_ring
+from rodbvp.problems.helix_problems import (
+    clamped_helix,
+    force_axis_problem,
+    pinned_helix,
+    twisted_ring,
+)
 from rodbvp.problems.straight_rod import clamped_strip, elastica_pinned, greenhill
 
 

@@ -35,7 +35,12 @@ from pathlib import Path
 import numpy as np
 
 from rodbvp.continuation.branch import BranchWriter, read_points, read_special_points
-from rodbvp.continuation.engine import Branch, Continuation, ContinuationError, ContinuationSettings
+from rodbvp.continuation.engine import (
+    Branch,
+    Continuation,
+    ContinuationError,
+    ContinuationSettings,
+)
 from rodbvp.runs.problems import PROBLEMS
 
 #: Config sections and the keys each may hold (besides problem builder arguments).
@@ -166,7 +171,7 @@ def _reload_points(engine: Continuation, folder: Path, branch_id: int) -> list:
     points, previous = [], None
     for _, row in rows.iterrows():
         data = load_solution(folder, branch_id, int(row["point"]))
-        point = engine._analyse(Solution(engine.extended, data["t"], data["y"], data["p"]), previous)
+        point = engine.analyse(Solution(engine.extended, data["t"], data["y"], data["p"]), previous)
         point.type, point.label = row["type"], row["label"] if row["type"] else None
         point.kernel_dimension = int(row.get("kernel_dimension", 0) or 0)
         previous = point.tangent
