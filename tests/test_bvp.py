@@ -232,3 +232,14 @@ def test_twist_free_ring_is_the_material_frame_ring():
 def test_twist_free_layout_refuses_anisotropic_energy():
     with pytest.raises(LayoutError, match="twist_free=False"):
         RodEquations(anisotropic_kirchhoff(chi2=1.2), StateLayout(frame=True, twist_free=True))
+
+
+def test_shift_fixed_ring_makes_michells_point_simple():
+    """With the starting point fixed (fix_shift) the circle stays regular away from
+    Michell's twist and its double kernel there becomes simple."""
+    michell = 2 * np.pi * np.sqrt(3.0)
+    for twist, singular in ((10.0, 0), (michell, 1)):
+        problem, (t, y, p) = twisted_ring(twist, chi3=1.0, nodes=201, fix_shift=True)
+        sigma = linearize(solution_from_states(problem, t, y, p)).singular_values
+        assert int(np.sum(sigma < 1e-9 * sigma[0])) == singular
+        assert sigma[-1 - singular] > 1e-3 * sigma[0]

@@ -5,8 +5,9 @@ import numpy as np
 import pytest
 
 from rodbvp.cli import main
-from rodbvp.continuation.branch import BranchWriter, read_points, read_special_points
-from rodbvp.continuation.engine import Continuation, ContinuationSettings
+from rodbvp.continuation.branch import BranchWriter, load_solution, read_points, read_special_points
+from rodbvp.continuation.engine import DOUBLE_KERNEL_RATIO, Continuation, ContinuationSettings
+from rodbvp.problems.helix_problems import twisted_ring
 from rodbvp.problems.straight_rod import clamped_strip, elastica_load, elastica_pinned
 from rodbvp.runs.runner import ConfigError, run_config
 
@@ -55,7 +56,8 @@ def test_greenhill_runs(config, expected, tmp_path):
 
 def test_michell_ring_run(tmp_path):
     """Michell's twisted ring: BPs at chi3 kappa3 rho = sqrt(n^2 - 1), n = 2, 3 (twist =
-    kappa3 L = 2 pi sqrt(n^2 - 1) for rho = chi3 = 1), double kernels, found along the circle."""
+    kappa3 L = 2 pi sqrt(n^2 - 1) for rho = chi3 = 1), double kernels, found along the
+    circle; then the buckled ring from the first."""
     assert main(["run", "continuation_runs/michell_ring.toml", "--out", str(tmp_path), "--quiet"]) == 0
     special = read_special_points(tmp_path)
     bps = special[special["type"] == "BP"]
@@ -63,6 +65,20 @@ def test_michell_ring_run(tmp_path):
     assert (bps["kernel_dimension"] == 2).all()
     # s3 = chi3 kappa3 at the BP, so chi3 kappa3 rho = s3 for the unit ring
     assert bps["s3"].iloc[0] == pytest.approx(np.sqrt(3.0), rel=LOCATION_RTOL)
+    # the buckled ring, switched into the shift-fixed formulation: regular, and every
+    # condition of the full formulation (the dropped start orientation too) holds
+    points = read_points(tmp_path)
+    buckled = points[points["branch"] == 2]
+    assert len(buckled) > 10 and buckled["amplitude"].max() > 1.0
+    assert not (special[special["branch"] == 2]["type"] == "BP").any()
+    assert buckled["sigma_min"].iloc[1:].min() > DOUBLE_KERNEL_RATIO * 1e3
+    full, _ = twisted_ring(10.0, chi3=1.0)
+    for point in buckled["point"]:
+        stored = load_solution(tmp_path, 2, int(point))
+        unknowns = list(stored["unknowns"])
+        problem = full.with_parameters(twist=stored["p"][unknowns.index("twist")])
+        residual = problem.bc(stored["y"][:, 0], stored["y"][:, -1], stored["p"][[unknowns.index("nu")]])
+        assert np.abs(residual).max() < 1e-7, point
 
 
 @pytest.mark.slow

@@ -132,7 +132,8 @@ def _left_multiply(a: np.ndarray, q: np.ndarray) -> np.ndarray:
 
 
 def twisted_ring(twist: float, chi3: float = 2.0 / 3.0, radius: float = 1.0,
-                 nodes: int = 101, twist_free: bool = True) -> tuple[BoundaryValueProblem, tuple]:
+                 nodes: int = 101, twist_free: bool = True,
+                 fix_shift: bool = False) -> tuple[BoundaryValueProblem, tuple]:
     """Michell's problem: a closed isotropic ring whose ends are joined with the cross
     section turned by ``twist`` (the parameter ``twist`` = kappa3 L) about the tangent.
 
@@ -149,6 +150,18 @@ def twisted_ring(twist: float, chi3: float = 2.0 / 3.0, radius: float = 1.0,
     the material frame (``twist_free=False``) the curvature turns at the rate kappa_3, the
     discretisation error differs from point to point, acts as an imperfection of the
     symmetric branch and moves the sigma_min minimum at Michell's point by ~(error)^(2/3).
+
+    A buckled ring has one more symmetry: the starting point can slide along the closed
+    rod (the shifted ring, moved rigidly back to the gauge, keeps every condition), so in
+    this formulation every buckled state is singular.  ``fix_shift`` fixes the starting
+    point with the phase condition S_2'(-L/2) = 0 (with kappa_1(-L/2) = 0: the bending
+    curvature is extremal there, (|kappa|^2)' = 2 kappa.S' for the Kirchhoff rod; the
+    circle satisfies it), in place of the first component of the start orientation, which
+    the symmetry then implies (the left null vector of the shooting matrix along the
+    buckled branch weights it by 1/sqrt(2) throughout; checked along the branch in the
+    tests).  Michell's double branch point becomes simple: switch into this formulation to
+    follow the buckled ring.  (The end-rotation components are weighted by the twist, and
+    dropping one makes the problem singular where that weight vanishes.)
     """
     length = 2 * np.pi * radius
     helix = Helix(alpha=np.pi / 2, radius=radius, chi3=chi3, s3=chi3 * twist / length, s0=-length / 2)
@@ -175,6 +188,9 @@ def twisted_ring(twist: float, chi3: float = 2.0 / 3.0, radius: float = 1.0,
     if twist_free:
         conditions += C.value("theta", "start", 0.0)
         gauges += ("theta(-L/2) = 0: the twist-free frame starts as the material frame",)
+    if fix_shift:
+        conditions = [c for c in conditions if c.label != "frame[1](start)"] + C.value("dS2", "start", 0.0)
+        gauges += ("S2'(-L/2) = 0: the starting point on the closed rod (frame[1](-L/2) implied)",)
     problem = BoundaryValueProblem(
         equations, conditions, {"nu": helix.tension, "L": length, "twist": twist},
         name="twisted ring", gauges=gauges,
