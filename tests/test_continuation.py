@@ -39,15 +39,25 @@ def test_elastica_run(tmp_path):
     assert "BP" in (folder / "summary.txt").read_text()
 
 
+@pytest.fixture(scope="module")
+def greenhill_runs(tmp_path_factory):
+    """Each Greenhill config run once through the CLI, shared by the tests that read it."""
+    folders = {}
+    for config in ("greenhill_clamped", "greenhill_hinged"):
+        folder = tmp_path_factory.mktemp(config)
+        assert main(["run", f"continuation_runs/{config}.toml", "--out", str(folder), "--quiet"]) == 0
+        folders[config] = folder
+    return folders
+
+
 @pytest.mark.slow
 @pytest.mark.parametrize("config, expected", [
     ("greenhill_clamped", GREENHILL_CLAMPED),
     ("greenhill_hinged", 2 * np.pi),
 ])
-def test_greenhill_runs(config, expected, tmp_path):
+def test_greenhill_runs(config, expected, greenhill_runs):
     """The first BP in M L / B = s3 L (L = 1) is a double kernel found as a minimum."""
-    assert main(["run", f"continuation_runs/{config}.toml", "--out", str(tmp_path), "--quiet"]) == 0
-    special = read_special_points(tmp_path)
+    special = read_special_points(greenhill_runs[config])
     bp = special[special["type"] == "BP"].iloc[0]
     assert bp["s3"] * bp["L"] == pytest.approx(expected, rel=LOCATION_RTOL)
     assert bp["value"] == pytest.approx(expected, rel=LOCATION_RTOL)
@@ -164,12 +174,12 @@ def test_bad_config_is_refused(tmp_path):
 
 
 @pytest.mark.slow
-def test_greenhill_buckled_branch_with_phase_condition(tmp_path):
+def test_greenhill_buckled_branch_with_phase_condition(greenhill_runs):
     """Switching onto the buckled Greenhill rod in the phase-fixed formulation: 60 regular
     steps, no spurious branch points, and the dropped condition y(L/2) = 0 holds all along."""
     from rodbvp.problems.straight_rod import greenhill
 
-    folder = run_config("continuation_runs/greenhill_clamped.toml", out=tmp_path, progress=False)
+    folder = greenhill_runs["greenhill_clamped"]
     points = read_points(folder)
     buckled = points[points["branch"] == 2]
     assert len(buckled) == 61
