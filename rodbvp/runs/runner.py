@@ -26,6 +26,7 @@ was written resumes from the last stored point when started again on the same fo
 
 from __future__ import annotations
 
+import inspect
 import json
 import time
 import tomllib
@@ -100,7 +101,10 @@ def build_problem(table: dict):
     try:
         return PROBLEMS[kind](**table)
     except TypeError as error:
-        raise ConfigError(f"[problem] kind {kind!r}: {error}") from None
+        named = [p.name for p in inspect.signature(PROBLEMS[kind]).parameters.values()
+                 if p.kind not in (p.VAR_KEYWORD, p.VAR_POSITIONAL)]
+        accepted = f" (its keys: {', '.join(named)})" if named else ""
+        raise ConfigError(f"[problem] kind {kind!r}: {error}{accepted}") from None
     except ValueError as error:
         raise ConfigError(f"[problem] kind {kind!r}: {error}") from None
 
