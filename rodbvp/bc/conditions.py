@@ -13,6 +13,12 @@ controls: :func:`end_rotation`, :func:`end_distance`, :func:`spatial_force`,
 force-axis (cylindrical) conditions: :func:`radius`, :func:`radial_rate`,
 :func:`difference`, :func:`force_magnitude`, :func:`axial_torque`, :func:`hold_parameter`;
 gauges: :func:`quaternion_norm`, :func:`value`.
+
+In a twist-free layout (:class:`~rodbvp.equations.layout.StateLayout`) the frame
+conditions (:func:`orientation`, :func:`end_rotation`) still constrain the material
+frame (the kernel turns the twist-free quaternion by theta); material components 1, 2
+(:func:`intrinsic_torque`, :func:`value` of kappa1, ...) are the twist-free frame's,
+which equal the material ones where theta = 0.
 """
 
 from __future__ import annotations

@@ -81,7 +81,8 @@ class RodEquations:
         return out
 
     def force_material(self, y: np.ndarray, nu: float) -> np.ndarray:
-        """(F_1, F_2, F_3) of ``eq:vecF``, shape (3, m)."""
+        """(F_1, F_2, F_3) of ``eq:vecF``, shape (3, m) (in a twist-free layout F_1, F_2 are
+        the twist-free frame's components; :meth:`StateLayout.material_states` converts)."""
         obs = self.observables(y, nu)
         return np.array([obs["F1"], obs["F2"], obs["F3"]])
 
@@ -95,7 +96,7 @@ class RodEquations:
         return obs["F_dot_S"] / np.sqrt(obs["F_squared"])
 
     def intrinsic_torque(self, y: np.ndarray, nu: float) -> np.ndarray:
-        """(S_1, S_2, S_3), shape (3, m)."""
+        """(S_1, S_2, S_3), shape (3, m) (twist-free components in a twist-free layout)."""
         obs = self.observables(y, nu)
         return np.array([obs["S1"], obs["S2"], obs["S3"]])
 
