@@ -243,3 +243,17 @@ def test_shift_fixed_ring_makes_michells_point_simple():
         sigma = linearize(solution_from_states(problem, t, y, p)).singular_values
         assert int(np.sum(sigma < 1e-9 * sigma[0])) == singular
         assert sigma[-1 - singular] > 1e-3 * sigma[0]
+
+
+def test_states_of_another_layout_are_refused():
+    equations = RodEquations(isotropic_kirchhoff(), StateLayout(frame=True, twist_free=True))
+    with pytest.raises(ValueError, match="do not fit the layout"):
+        equations.rhs(np.zeros((12, 5)), 0.0)
+
+
+def test_quaternion_differences_are_refused_in_a_twist_free_layout():
+    equations = RodEquations(isotropic_kirchhoff(), StateLayout(frame=True, twist_free=True))
+    conditions = (C.position("start") + C.quaternion_norm("start") + C.orientation("start")
+                  + C.closed() + C.value("theta", "start", 0.0))
+    with pytest.raises(ProblemDefinitionError, match="end_rotation"):
+        BoundaryValueProblem(equations, conditions, {"nu": 0.0, "L": 1.0})

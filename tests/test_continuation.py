@@ -5,8 +5,17 @@ import numpy as np
 import pytest
 
 from rodbvp.cli import main
-from rodbvp.continuation.branch import BranchWriter, load_solution, read_points, read_special_points
-from rodbvp.continuation.engine import DOUBLE_KERNEL_RATIO, Continuation, ContinuationSettings
+from rodbvp.continuation.branch import (
+    BranchWriter,
+    load_solution,
+    read_points,
+    read_special_points,
+)
+from rodbvp.continuation.engine import (
+    DOUBLE_KERNEL_RATIO,
+    Continuation,
+    ContinuationSettings,
+)
 from rodbvp.problems.helix_problems import twisted_ring
 from rodbvp.problems.straight_rod import clamped_strip, elastica_load, elastica_pinned
 from rodbvp.runs.runner import ConfigError, run_config
@@ -191,3 +200,17 @@ def test_greenhill_buckled_branch_with_phase_condition(greenhill_runs):
         full = np.array([data["p"][0], 1.0, data["p"][-1]])
         residual = original.evaluate_bc(data["y"][:, 0], data["y"][:, -1], full)[0]
         assert np.abs(residual).max() < 1e-9
+
+
+def test_resume_refuses_a_folder_of_another_formulation(tmp_path):
+    """A folder written in the material frame cannot be resumed by a twist-free problem
+    (the stored states have other rows): a clear error, not a crash."""
+    config = tmp_path / "ring.toml"
+    body = ('[problem]\nkind = "twisted_ring"\ntwist = 1.0\nchi3 = 1.0\nnodes = 101\n{extra}'
+            '[continuation]\nparameter = "twist"\nds = 0.5\nmax_steps = 3\ntol = 1e-6\n')
+    config.write_text(body.format(extra="twist_free = false\n"))
+    folder = run_config(config, out=tmp_path / "out", progress=False)
+    (folder / "summary.json").unlink()  # as if interrupted
+    config.write_text(body.format(extra=""))
+    with pytest.raises(ConfigError, match="twist_free = false"):
+        run_config(config, out=folder, progress=False)

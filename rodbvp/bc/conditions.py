@@ -189,7 +189,10 @@ def free(end: str, force=(0.0, 0.0, 0.0), moment=(0.0, 0.0, 0.0)) -> list[Condit
 
 
 def closed(frame_states=("q1", "q2", "q3"), position_states=("X", "Y", "Z")) -> list[Condition]:
-    """A closed rod: periodic position and frame (the starting point is fixed separately)."""
+    """A closed rod: periodic position and frame (the starting point is fixed separately).
+    The frame rows are differences of the quaternion rows, so this suits material-frame
+    layouts; a twist-free problem refuses them (use ``frame_states=()`` and
+    :func:`end_rotation`)."""
     out = []
     for name in frame_states + position_states:
         out += difference(name, 0.0)

@@ -118,6 +118,13 @@ class BoundaryValueProblem:
             if cond.kind in (K.QUATERNION_NORM, K.ORIENTATION, K.ROTATION_Z, K.SPATIAL_FORCE,
                              K.SPATIAL_TORQUE) and not layout.frame:
                 raise ProblemDefinitionError(f"{self.name}: condition {cond.label} needs a layout with frame=True")
+            if (cond.kind == K.DIFFERENCE and layout.twist_free
+                    and cond.component in ("q0", "q1", "q2", "q3")):
+                raise ProblemDefinitionError(
+                    f"{self.name}: condition {cond.label} compares quaternion rows, which in a "
+                    "twist-free layout are those of the twist-free frame, not of the material "
+                    "frame: close the frame with end_rotation/orientation (they turn by theta)"
+                )
             if cond.kind == K.PLANAR_FORCE and not layout.planar:
                 raise ProblemDefinitionError(f"{self.name}: condition {cond.label} needs a planar layout")
             if isinstance(cond.target, str):
@@ -152,8 +159,9 @@ class BoundaryValueProblem:
 
     def evaluate_bc(self, ya: np.ndarray, yb: np.ndarray, full: np.ndarray):
         """Residuals and (d/dya, d/dyb, d/dp_full) at the ends."""
+        ends = self.equations.states(np.column_stack([ya, yb]))
         return K.evaluate_conditions(
-            np.ascontiguousarray(ya, dtype=np.float64), np.ascontiguousarray(yb, dtype=np.float64),
+            np.ascontiguousarray(ends[:, 0]), np.ascontiguousarray(ends[:, 1]),
             np.ascontiguousarray(full, dtype=np.float64), *self._kernel_args(), *self._table,
         )
 

@@ -73,10 +73,13 @@ class BranchWriter:
             handle.flush()
 
     def write(self, row: dict, t: np.ndarray, y: np.ndarray, p: np.ndarray,
-              parameter_names: tuple[str, ...], unknowns: tuple[str, ...]) -> None:
-        """Append a point (and its solution); labelled points also to special_points.csv."""
+              parameter_names: tuple[str, ...], unknowns: tuple[str, ...],
+              state_names: tuple[str, ...] = ()) -> None:
+        """Append a point (and its solution, with the names of its state rows); labelled
+        points also to special_points.csv."""
         np.savez(self.solution_path(row["branch"], row["point"]), t=t, y=y, p=p,
-                 parameter_names=np.array(parameter_names), unknowns=np.array(unknowns))
+                 parameter_names=np.array(parameter_names), unknowns=np.array(unknowns),
+                 state_names=np.array(state_names))
         self._append(self.points_path, row)
         if row["type"]:
             self._append(self.special_path, row)

@@ -139,7 +139,8 @@ class Branch:
     offset: int = 0
     #: special points that were detected but could not be located, and why
     warnings: list[str] = field(default_factory=list)
-    #: the table rows of ``points``, as written to points.csv
+    #: the table rows of ``points`` (as in points.csv, except that the last point of a
+    #: branch ended by max_steps or ds_min carries its EP label here, as in special_points.csv)
     rows: list[dict] = field(default_factory=list)
 
     @property
@@ -262,7 +263,9 @@ class Continuation:
     def _amplitudes(self, solution: Solution) -> dict[str, float]:
         layout = self.problem.equations.layout
         t = np.linspace(T_START, T_END, AMPLITUDE_POINTS)
-        core = layout.core(solution(t))[:3]
+        # curvatures in the material frame, whatever the layout
+        material, states = layout.material_states(solution(t))
+        core = material.core(states)[:3]
         if self._reference_core is None:
             self._reference_core = core
         out = {"amplitude": float(np.abs(core - self._reference_core).max())}
@@ -294,7 +297,8 @@ class Continuation:
         branch.rows.append(row)
         if self.writer is not None:
             sol = point.solution
-            self.writer.write(row, sol.t, sol.y, sol.p, self.extended.parameter_names, self.extended.unknowns)
+            self.writer.write(row, sol.t, sol.y, sol.p, self.extended.parameter_names, self.extended.unknowns,
+                              self.extended.equations.layout.names)
 
     def _mark_endpoint(self, branch: Branch, step: int) -> None:
         """Label the last stored point EP (its row in points.csv stays as written; the
@@ -417,6 +421,7 @@ class Continuation:
             raise ContinuationError(f"branch {branch_id} in {folder} has fewer than two points to resume from")
         stored = [load_solution(folder, branch_id, int(i)) for i in (rows["point"].iloc[0],
                                                                       rows["point"].iloc[-2], rows["point"].iloc[-1])]
+        self.check_stored(stored[0], folder)
         first, before, last = (Solution(self.extended, d["t"], d["y"], d["p"]) for d in stored)
         self._set_scales(first, keep=False)
         hint = self._scaled(point_vector(last.y, last.p) - point_vector(before.y, before.p))
@@ -425,6 +430,19 @@ class Continuation:
         current = self.analyse(last, hint)
         current.ds = float(rows["ds"].iloc[-1])
         return self._continue(branch, current, step=int(rows["step"].iloc[-1]), switched=False)
+
+    def check_stored(self, data: dict, folder) -> None:
+        """Refuse a stored solution whose states do not fit this problem's layout (a run
+        folder written by another formulation), naming both."""
+        names = self.extended.equations.layout.names
+        stored = tuple(str(n) for n in data.get("state_names", ()))
+        if data["y"].shape[0] != len(names) or (stored and stored != names):
+            raise ContinuationError(
+                f"the solutions stored in {folder} have the states {stored or data['y'].shape[0]}, "
+                f"this problem has {names}: resume with the problem as it was built (e.g. "
+                "twist_free = false for folders from before it became the default) or start a "
+                "new output folder"
+            )
 
     def _set_scales(self, start: Solution, keep: bool) -> None:
         self._reference_core = None

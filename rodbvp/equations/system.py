@@ -56,15 +56,25 @@ class RodEquations:
         """Columns of :meth:`jacobian`'s parameter block."""
         return PARAMETER_NAMES
 
+    def states(self, y: np.ndarray) -> np.ndarray:
+        """y as a contiguous float (n, m) array, checked against the layout (the compiled
+        kernels index rows by the layout and must never see another shape)."""
+        y = np.ascontiguousarray(y, dtype=np.float64)
+        if y.ndim != 2 or y.shape[0] != self.layout.n:
+            raise ValueError(
+                f"states of shape {y.shape} do not fit the layout {self.layout.names} "
+                f"({self.layout.n} rows): were they made for another layout (e.g. before "
+                "twist_free became a default)?"
+            )
+        return y
+
     def rhs(self, y: np.ndarray, nu: float, length: float = 1.0) -> np.ndarray:
         """dy/dt at states y of shape (n, m)."""
-        y = np.ascontiguousarray(y, dtype=np.float64)
-        return kernels.evaluate_system(y, float(nu), float(length), *self._kernel_args, False)[0]
+        return kernels.evaluate_system(self.states(y), float(nu), float(length), *self._kernel_args, False)[0]
 
     def rhs_and_jacobian(self, y: np.ndarray, nu: float, length: float = 1.0):
         """(dy/dt, df/dy (n, n, m), df/d(nu, L) (n, 2, m)) in one compiled pass."""
-        y = np.ascontiguousarray(y, dtype=np.float64)
-        return kernels.evaluate_system(y, float(nu), float(length), *self._kernel_args, True)
+        return kernels.evaluate_system(self.states(y), float(nu), float(length), *self._kernel_args, True)
 
     def jacobian(self, y: np.ndarray, nu: float, length: float = 1.0):
         """(df/dy (n, n, m), df/d(nu, L) (n, 2, m))."""
@@ -74,8 +84,8 @@ class RodEquations:
     # -- observables -------------------------------------------------------------
     def observables(self, y: np.ndarray, nu: float) -> dict[str, np.ndarray]:
         """Material force, F^2, F.S, torques, energy density and kappa.S at every point."""
-        y = np.ascontiguousarray(np.atleast_2d(y).reshape(self.layout.n, -1), dtype=np.float64)
-        table = kernels.observables(y, float(nu), *self._kernel_args)
+        y = np.asarray(y, dtype=np.float64)
+        table = kernels.observables(self.states(y.reshape(y.shape[0], -1)), float(nu), *self._kernel_args)
         out = dict(zip(kernels.OBSERVABLES, table))
         out["hamiltonian"] = -out["energy_density"]
         return out
@@ -109,8 +119,5 @@ class RodEquations:
 
     def residuals(self, y: np.ndarray, dyds: np.ndarray, nu: float) -> dict[str, np.ndarray]:
         """E_1, E_2, the torque constraint and the S_I' consistency for y(s), y'(s)."""
-        table = kernels.equilibrium_residuals(
-            np.ascontiguousarray(y, dtype=np.float64),
-            np.ascontiguousarray(dyds, dtype=np.float64), float(nu), *self._kernel_args,
-        )
+        table = kernels.equilibrium_residuals(self.states(y), self.states(dyds), float(nu), *self._kernel_args)
         return dict(zip(("E1", "E2", "torque_constraint", "dS1", "dS2"), table))

@@ -212,7 +212,8 @@ class Helix:
         return self.kappa3 * (np.asarray(s, dtype=float) - self.s0)
 
     def state_derivative(self, s: np.ndarray) -> np.ndarray:
-        """d/ds of the five core states of :meth:`state`, exactly, shape (5, m)."""
+        """d/ds of the five core states of :meth:`state` in the material frame (not of a
+        twist-free layout's rows), exactly, shape (5, m)."""
         s = np.asarray(s, dtype=float)
         theta = self.theta(s)
         k0, q = self.curvature, self.q

@@ -146,6 +146,8 @@ def run_config(path: Path | str, out: Path | str | None = None, progress: bool =
         if resuming:
             primary = engine.resume(folder, branch_id=1)
             primary.points = _reload_points(engine, folder, 1)
+            stored = read_points(folder)
+            primary.rows = stored[stored["branch"] == 1].sort_values("point").to_dict("records")
         else:
             primary = engine.run(engine.start_point(guess), direction=direction)
     except ContinuationError as error:
@@ -175,6 +177,7 @@ def _reload_points(engine: Continuation, folder: Path, branch_id: int) -> list:
     points, previous = [], None
     for _, row in rows.iterrows():
         data = load_solution(folder, branch_id, int(row["point"]))
+        engine.check_stored(data, folder)
         point = engine.analyse(Solution(engine.extended, data["t"], data["y"], data["p"]), previous)
         point.type, point.label = row["type"], row["label"] if row["type"] else None
         point.kernel_dimension = int(row.get("kernel_dimension", 0) or 0)
