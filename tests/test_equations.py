@@ -224,3 +224,11 @@ def test_helix_reconstructs_radius_and_pitch(rng):
 def test_planar_layout_refuses_3d_reconstruction():
     with pytest.raises(LayoutError, match="planar"):
         StateLayout(planar=True, frame=True)
+
+
+def test_twist_free_states_invert_material_states(rng):
+    layout = StateLayout(cylindrical=True, frame=True, twist_free=True)
+    y = rng.normal(size=(layout.n, 7))
+    material, states = layout.material_states(y)
+    np.testing.assert_allclose(layout.twist_free_states(states, y[layout.row("theta")]), y, atol=1e-14)
+    assert material == StateLayout(cylindrical=True, frame=True)

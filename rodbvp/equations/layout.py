@@ -132,15 +132,33 @@ class StateLayout:
             return self, np.asarray(y)
         y = np.asarray(y, dtype=float)
         material = replace(self, twist_free=False)
-        out = np.empty((material.n,) + y.shape[1:])
-        for name in material.names:
-            out[material.row(name)] = y[self.row(name)]
-        theta = y[self.row("theta")]
-        c, s = np.cos(theta), np.sin(theta)
-        for a, b in (("kappa1", "kappa2"), ("dS1", "dS2")):
-            ua, ub = y[self.row(a)], y[self.row(b)]
-            out[material.row(a)], out[material.row(b)] = c * ua + s * ub, -s * ua + c * ub
-        if self.frame:
-            quat = self.rows("q0", "q1", "q2", "q3")
-            out[material.rows("q0", "q1", "q2", "q3")] = quaternion_product(y[quat], quaternion_about_z(theta))
-        return material, out
+        return material, _turned(y, self, material, -y[self.row("theta")])
+
+    def twist_free_states(self, y: np.ndarray, theta: np.ndarray) -> np.ndarray:
+        """The inverse of :meth:`material_states` for this twist-free layout: states y of
+        its material-frame layout, with the accumulated twist theta, in this layout."""
+        if not self.twist_free:
+            raise LayoutError("twist_free_states needs a twist-free layout")
+        y = np.asarray(y, dtype=float)
+        theta = np.broadcast_to(np.asarray(theta, dtype=float), y.shape[1:])
+        out = _turned(y, replace(self, twist_free=False), self, theta)
+        out[self.row("theta")] = theta
+        return out
+
+
+def _turned(y: np.ndarray, source: StateLayout, target: StateLayout, angle: np.ndarray) -> np.ndarray:
+    """States y of ``source`` in the rows of ``target`` (one of them twist-free), the
+    bending pairs turned by R(angle) and the quaternion q -> q (x) q_z(-angle): angle = theta
+    goes from the material to the twist-free frame, -theta back."""
+    out = np.empty((target.n,) + y.shape[1:])
+    for name in source.names:
+        if name in target.names:
+            out[target.row(name)] = y[source.row(name)]
+    c, s = np.cos(angle), np.sin(angle)
+    for a, b in (("kappa1", "kappa2"), ("dS1", "dS2")):
+        ua, ub = y[source.row(a)], y[source.row(b)]
+        out[target.row(a)], out[target.row(b)] = c * ua - s * ub, s * ua + c * ub
+    if source.frame:
+        quat = ("q0", "q1", "q2", "q3")
+        out[target.rows(*quat)] = quaternion_product(y[source.rows(*quat)], quaternion_about_z(-angle))
+    return out

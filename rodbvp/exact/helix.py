@@ -22,7 +22,7 @@ F_3 = F . e3 = f cos(alpha): f > 0 is tension (Sec. IV's convention, F_3 > 0 ten
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 
@@ -193,18 +193,12 @@ class Helix:
             values["z"] = axis_sign * s * np.cos(self.alpha)
         if layout.frame:
             quat = self.frame_quaternion(s)
-            if layout.twist_free:
-                quat = quaternion_product(quat, quaternion_about_z(-self.accumulated_twist(s)))
             for i in range(4):
                 values[f"q{i}"] = quat[i]
             values["X"], values["Y"], values["Z"] = self.position(s)
-        if layout.twist_free:
-            values["theta"] = self.accumulated_twist(s)
-            back = values["theta"]
-            for a, b in (("kappa1", "kappa2"), ("dS1", "dS2")):
-                values[a], values[b] = (np.cos(back) * values[a] - np.sin(back) * values[b],
-                                        np.sin(back) * values[a] + np.cos(back) * values[b])
-        return np.array([values[name] for name in layout.names])
+        material = replace(layout, twist_free=False)
+        y = np.array([values[name] for name in material.names])
+        return layout.twist_free_states(y, self.accumulated_twist(s)) if layout.twist_free else y
 
     def accumulated_twist(self, s: np.ndarray) -> np.ndarray:
         """theta = kappa_3 (s - s0): the material frame's turn about the tangent from the

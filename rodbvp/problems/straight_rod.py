@@ -18,6 +18,8 @@ compressive load P = the parameter ``P``: kappa_2(+-L/2) = 0, both ends on the z
 
 from __future__ import annotations
 
+from dataclasses import replace
+
 import numpy as np
 from scipy.special import ellipk
 
@@ -25,21 +27,20 @@ from rodbvp.bc import conditions as C
 from rodbvp.bvp.problem import T_END, T_START, BoundaryValueProblem
 from rodbvp.energy.models import EnergyModel, isotropic_kirchhoff
 from rodbvp.equations.layout import StateLayout
+from rodbvp.equations.rotations import quaternion_about_z
 from rodbvp.equations.system import RodEquations
-from rodbvp.exact.helix import quaternion_about_z
 
 
 def straight_twisted_state(layout: StateLayout, kappa3: float, length: float, t: np.ndarray) -> np.ndarray:
     """The straight rod along z from the origin with uniform twist kappa3 (in a twist-free
     layout the frame does not turn and theta = kappa3 s carries the twist)."""
     s = length * (t - T_START)
-    y = np.zeros((layout.n, t.size))
-    y[layout.row("kappa3")] = kappa3
-    y[layout.rows("q0", "q1", "q2", "q3")] = quaternion_about_z((0.0 if layout.twist_free else kappa3) * s)
-    if layout.twist_free:
-        y[layout.row("theta")] = kappa3 * s
-    y[layout.row("Z")] = s
-    return y
+    material = replace(layout, twist_free=False)
+    y = np.zeros((material.n, t.size))
+    y[material.row("kappa3")] = kappa3
+    y[material.rows("q0", "q1", "q2", "q3")] = quaternion_about_z(kappa3 * s)
+    y[material.row("Z")] = s
+    return layout.twist_free_states(y, kappa3 * s) if layout.twist_free else y
 
 
 def greenhill(support: str, twist: float, chi3: float = 1.0, length: float = 1.0,
