@@ -63,6 +63,8 @@ class Solution:
                             "(non-finite values, e.g. |F| = 0 in the cylindrical formulation)")
             dydt = np.nan_to_num(dydt)
         self._spline = CubicHermiteSpline(self.t, self.y, dydt, axis=1)
+        self._check_observables: dict[str, np.ndarray] | None = None
+        self._loads: dict[str, float] | None = None
 
     # -- evaluation ------------------------------------------------------------
     def __call__(self, t: np.ndarray) -> np.ndarray:
@@ -87,8 +89,13 @@ class Solution:
     def length(self) -> float:
         return self.parameters["L"]
 
-    def _observables(self, t: np.ndarray) -> dict[str, np.ndarray]:
-        return self.problem.equations.observables(self(t), self.nu)
+    def check_grid_observables(self) -> dict[str, np.ndarray]:
+        """The observables on the CHECK_POINTS grid, evaluated once (for the checks and the
+        loads; a Solution's states do not change)."""
+        if self._check_observables is None:
+            t = np.linspace(T_START, T_END, CHECK_POINTS)
+            self._check_observables = self.problem.equations.observables(self(t), self.nu)
+        return self._check_observables
 
     @property
     def force(self) -> float:
@@ -112,14 +119,16 @@ class Solution:
 
     def loads(self) -> dict[str, float]:
         """f = |F|, j = J (NaN where F = 0), nu, energy, s3 (at the first end) and L: the
-        columns of a branch table, from one evaluation of the observables."""
-        t = np.linspace(T_START, T_END, CHECK_POINTS)
-        obs = self._observables(t)
-        with np.errstate(divide="ignore", invalid="ignore"):
-            j = float((obs["F_dot_S"] / np.sqrt(obs["F_squared"])).mean())
-        return {"f": float(np.sqrt(obs["F_squared"]).mean()), "j": j, "nu": self.nu,
-                "energy": float(simpson(obs["energy_density"], x=t) * self.length),
-                "s3": float(obs["S3"][0]), "L": self.length}
+        columns of a branch table, computed once from :meth:`check_grid_observables`."""
+        if self._loads is None:
+            t = np.linspace(T_START, T_END, CHECK_POINTS)
+            obs = self.check_grid_observables()
+            with np.errstate(divide="ignore", invalid="ignore"):
+                j = float((obs["F_dot_S"] / np.sqrt(obs["F_squared"])).mean())
+            self._loads = {"f": float(np.sqrt(obs["F_squared"]).mean()), "j": j, "nu": self.nu,
+                           "energy": float(simpson(obs["energy_density"], x=t) * self.length),
+                           "s3": float(obs["S3"][0]), "L": self.length}
+        return dict(self._loads)
 
 
 def check(solution: Solution, tol: float) -> dict[str, float]:
@@ -131,7 +140,7 @@ def check(solution: Solution, tol: float) -> dict[str, float]:
     dy = solution._spline(mid, 1)
     f = problem.fun(mid, y, solution.p)
     ode = np.abs(dy - f) / (1.0 + np.abs(f))
-    obs = problem.equations.observables(solution(t), solution.nu)
+    obs = solution.check_grid_observables()
     F2, FS = obs["F_squared"], obs["F_dot_S"]
     full = problem.full_parameters(solution.p)
     bc = problem.evaluate_bc(solution.y[:, 0], solution.y[:, -1], full)[0]

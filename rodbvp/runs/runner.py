@@ -145,9 +145,7 @@ def run_config(path: Path | str, out: Path | str | None = None, progress: bool =
     try:
         if resuming:
             primary = engine.resume(folder, branch_id=1)
-            primary.points = _reload_points(engine, folder, 1)
-            stored = read_points(folder)
-            primary.rows = stored[stored["branch"] == 1].sort_values("point").to_dict("records")
+            primary.points, primary.rows = _reload_points(engine, folder, 1)
         else:
             primary = engine.run(engine.start_point(guess), direction=direction)
     except ContinuationError as error:
@@ -167,8 +165,9 @@ def run_config(path: Path | str, out: Path | str | None = None, progress: bool =
     return folder
 
 
-def _reload_points(engine: Continuation, folder: Path, branch_id: int) -> list:
-    """Points of a stored branch, re-analysed (for switching after a resumed run)."""
+def _reload_points(engine: Continuation, folder: Path, branch_id: int) -> tuple[list, list[dict]]:
+    """Points of a stored branch, re-analysed (for switching after a resumed run), and
+    their table rows."""
     from rodbvp.bvp.solve import Solution
     from rodbvp.continuation.branch import load_solution
 
@@ -183,7 +182,7 @@ def _reload_points(engine: Continuation, folder: Path, branch_id: int) -> list:
         point.kernel_dimension = int(row.get("kernel_dimension", 0) or 0)
         previous = point.tangent
         points.append(point)
-    return points
+    return points, rows.to_dict("records")
 
 
 def _summarise(folder: Path, name: str, parameter: str, branches: list[Branch], elapsed: float,
