@@ -315,18 +315,21 @@ class Continuation:
         return point
 
     # -- locating special points -------------------------------------------------
-    def _locate_root(self, origin: Point, ds: float, measure: Callable[[Point], float]) -> Point:
-        cache: dict[float, Point] = {}
-
-        def at(delta: float) -> float:
+    def _segment_point(self, origin: Point, delta: float, cache: dict[float, Point]) -> Point:
+        """The analysed point at arclength ``delta`` from ``origin`` along its tangent (a
+        careful corrector), remembered in ``cache``; RuntimeError when it does not converge."""
+        if delta not in cache:
             solution = self._corrected(origin, origin.tangent, delta, careful=True)
             if not solution.converged:
                 raise RuntimeError(solution.failure)
             cache[delta] = self.analyse(solution, origin.tangent)
-            return measure(cache[delta])
+        return cache[delta]
 
-        delta = brentq(at, 0.0, ds, xtol=LOCATE_XTOL * max(ds, 1.0), rtol=4 * np.finfo(float).eps)
-        point = cache.get(delta) or self.analyse(self._corrected(origin, origin.tangent, delta, careful=True), origin.tangent)
+    def _locate_root(self, origin: Point, ds: float, measure: Callable[[Point], float]) -> Point:
+        cache: dict[float, Point] = {}
+        delta = brentq(lambda d: measure(self._segment_point(origin, d, cache)), 0.0, ds,
+                       xtol=LOCATE_XTOL * max(ds, 1.0), rtol=4 * np.finfo(float).eps)
+        point = self._segment_point(origin, delta, cache)
         point.ds = delta
         return point
 
@@ -334,11 +337,10 @@ class Continuation:
         cache: dict[float, Point] = {}
 
         def at(delta: float) -> float:
-            solution = self._corrected(origin, origin.tangent, delta, careful=True)
-            if not solution.converged:
+            try:
+                return self._segment_point(origin, delta, cache).sigma
+            except RuntimeError:
                 return np.inf
-            cache[delta] = self.analyse(solution, origin.tangent)
-            return cache[delta].sigma
 
         grid = np.linspace(0.0, span, MINIMUM_SAMPLES + 2)
         values = [origin.sigma] + [at(d) for d in grid[1:-1]] + [np.inf]
@@ -346,7 +348,7 @@ class Continuation:
         result = minimize_scalar(at, bracket=(grid[best - 1], grid[best], grid[best + 1]),
                                  method="brent", tol=LOCATE_XTOL)
         delta = float(result.x)
-        point = cache.get(delta) or self.analyse(self._corrected(origin, origin.tangent, delta, careful=True), origin.tangent)
+        point = self._segment_point(origin, delta, cache)
         point.ds = delta
         return point
 
