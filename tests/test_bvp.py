@@ -88,20 +88,26 @@ def test_planar_layout_refuses_non_planar_energy():
         RodEquations(anisotropic_kirchhoff(c3=0.2), StateLayout(planar=True))
 
 
-def _all_kinds_problem(twist_free: bool = False):
-    """A problem touching every condition kind (counts need not be physical here); a
-    twist-free layout needs a rotationally symmetric energy and carries theta."""
+def _all_kinds_problem(twist_free: bool = False, frame_rate: float = 0.0):
+    """A problem touching every condition kind, constant, parameter and linear targets
+    (counts need not be physical here); a twist-free layout needs a rotationally symmetric
+    energy and carries theta."""
     if twist_free:
         energy = isotropic_kirchhoff(chi3=0.8, c3=0.2)
     else:
         energy = anisotropic_kirchhoff(chi2=1.3, chi3=0.8, chi13=0.1)
-    layout = StateLayout(cylindrical=True, frame=True, twist_free=twist_free)
+    layout = StateLayout(cylindrical=True, frame=True, twist_free=twist_free, frame_rate=frame_rate)
+    reference = (0.3, -0.5, 0.7, 0.4)
     conditions = (C.value("kappa1", "start", 0.1) + C.difference("phi", 0.3) + C.axial_twist("s3")
-                  + C.intrinsic_torque(0, "end", 0.2) + C.force_magnitude(0.5, "end") + C.axial_torque("s3")
+                  + C.intrinsic_torque(0, "end", 0.2) + C.force_magnitude(C.Linear("s3", 0.7, -0.2), "end")
+                  + C.axial_torque("s3")
                   + C.radius("end", 1.0) + C.radial_rate("start") + C.quaternion_norm("end")
-                  + C.orientation("end", (0.9, 0.1, 0.2, 0.3), components=(1, 2)) + C.end_rotation("twist")
+                  + C.orientation("end", (0.9, 0.1, 0.2, 0.3), components=(2,))
+                  + C.end_rotation(C.Linear("twist", 1.3, 0.4), "start", reference)
+                  + C.rotation_about_axis(C.Linear("twist", -0.6, 0.2), "end", reference)
                   + C.spatial_force("x", 0.1, "end") + C.spatial_torque("z", "start", "s3")
-                  + C.hold_parameter("nu", 0.2) + C.position("end", (0.0, 1.0, 2.0), axes=("y",)))
+                  + C.spatial_torque("y", "end", C.Linear("s3", -1.1, 0.3))
+                  + C.hold_parameter("nu", 0.2))
     if twist_free:
         conditions += C.value("theta", "start", 0.0)
     params = {"nu": 0.3, "L": 2.0, "s3": 0.4, "twist": 0.7}
@@ -109,9 +115,9 @@ def _all_kinds_problem(twist_free: bool = False):
                                 unknowns=("nu", "s3", "twist", "L"))
 
 
-@pytest.mark.parametrize("twist_free", [False, True])
-def test_bc_jacobian_matches_finite_differences(twist_free, rng):
-    problem = _all_kinds_problem(twist_free)
+@pytest.mark.parametrize("twist_free, frame_rate", [(False, 0.0), (True, 0.0), (True, 0.45)])
+def test_bc_jacobian_matches_finite_differences(twist_free, frame_rate, rng):
+    problem = _all_kinds_problem(twist_free, frame_rate)
     n = problem.equations.layout.n
     ya, yb = rng.normal(scale=0.7, size=n), rng.normal(scale=0.7, size=n)
     p = np.array([0.3, 0.4, 0.7, 2.0])

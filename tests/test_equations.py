@@ -22,7 +22,10 @@ LAYOUTS = {
     "both": StateLayout(cylindrical=True, frame=True),
     "planar": StateLayout(planar=True),
     "twist_free": StateLayout(cylindrical=True, frame=True, twist_free=True),
+    "rotating": StateLayout(cylindrical=True, frame=True, twist_free=True, frame_rate=0.37),
 }
+#: Layouts that need a rotationally symmetric energy.
+REFERENCE_FRAME_LAYOUTS = {"twist_free", "rotating"}
 #: Twist-free layouts need energies invariant under rotations of the cross section.
 ROTATIONALLY_SYMMETRIC = {name for name, m in MODELS.items() if m.rotationally_symmetric}
 FD_STEP = 1e-6
@@ -50,13 +53,14 @@ def test_helix_solves_the_compiled_equations(rng):
         assert worst <= 1e-12 * scale, (helix, worst / scale)
 
 
-def test_helix_in_the_twist_free_frame(rng):
-    """Exact helices in a twist-free layout: the equations hold (its rhs against the exact
-    derivative by a fourth-order difference) and the frame turned by theta is the material
-    frame."""
-    layout = StateLayout(frame=True, twist_free=True)
+@pytest.mark.parametrize("rotating", [False, True])
+def test_helix_in_the_twist_free_frame(rotating, rng):
+    """Exact helices in a twist-free layout (reference frame turning at 0, or at the helix's
+    own torsion): the equations hold (its rhs against the exact derivative by a fourth-order
+    difference) and the frame turned by theta is the material frame."""
     for _ in range(10):
         helix = _random_helix(rng)
+        layout = StateLayout(frame=True, twist_free=True, frame_rate=helix.torsion if rotating else 0.0)
         equations = RodEquations(helix.energy_model(), layout)
         s = np.linspace(-2.0, 2.0, 4001)
         h = s[1] - s[0]
@@ -70,6 +74,33 @@ def test_helix_in_the_twist_free_frame(rng):
         np.testing.assert_allclose(q, helix.frame_quaternion(s), atol=1e-12)
         res = equations.residuals(y[:, 2:-2], dy, helix.tension)
         assert max(np.abs(r).max() for r in res.values()) <= 1e-7 * max(1.0, scale), helix
+
+
+def test_helix_is_constant_in_its_frenet_frame(rng):
+    """With the reference frame turning at tau0 (SPEC section 4), every helix of that geometry,
+    whatever its twist, has constant bending rows u = (0, kappa0), Pi = (kappa0 q, 0) and
+    kappa_3, and theta' = q: collocation represents it exactly."""
+    for _ in range(10):
+        helix = _random_helix(rng)
+        layout = StateLayout(cylindrical=True, twist_free=True, frame_rate=helix.torsion)
+        s = np.linspace(-2.0, 2.0, 41)
+        y = helix.state(s, layout)
+        # the reference frame coincides with the material frame at s0, where the material
+        # frame is the Frenet frame (theta(s0) = 0): the reference frame is the Frenet frame
+        k0, q = helix.curvature, helix.q
+        for a, b, expected in (("kappa1", "kappa2", (0.0, k0)), ("dS1", "dS2", (k0 * q, 0.0))):
+            pair = y[layout.rows(a, b)]
+            np.testing.assert_allclose(pair, np.array(expected)[:, None] + 0 * pair, atol=1e-12)
+        np.testing.assert_allclose(y[layout.row("kappa3")], helix.kappa3, atol=1e-14)
+        np.testing.assert_allclose(np.diff(y[layout.row("theta")]) / np.diff(s), q, atol=1e-12)
+        rhs = RodEquations(helix.energy_model(), layout).rhs(y, helix.tension)
+        for name in ("kappa1", "kappa2", "kappa3", "dS1", "dS2"):
+            np.testing.assert_allclose(rhs[layout.row(name)], 0.0, atol=1e-12 * max(1.0, k0 * q * q))
+
+
+def test_frame_rate_needs_a_twist_free_layout():
+    with pytest.raises(LayoutError, match="twist_free=True"):
+        StateLayout(frame=True, frame_rate=0.5)
 
 
 def test_helix_residual_detects_a_wrong_tension(rng):
@@ -96,7 +127,8 @@ def _regular_states(rng, equations, nu, m=9):
 
 
 JACOBIAN_CASES = [(m, lay) for m in MODELS for lay in LAYOUTS
-                  if (lay != "planar" or m in PLANAR_MODELS) and (lay != "twist_free" or m in ROTATIONALLY_SYMMETRIC)]
+                  if (lay != "planar" or m in PLANAR_MODELS)
+                  and (lay not in REFERENCE_FRAME_LAYOUTS or m in ROTATIONALLY_SYMMETRIC)]
 
 
 @pytest.mark.parametrize("model, layout", JACOBIAN_CASES)

@@ -1,23 +1,68 @@
 """Compiled evaluation of a table of end conditions and its Jacobians.
 
 A problem's conditions are rows of a table (built by :mod:`rodbvp.bc.conditions`):
-``kinds[r]`` says what row r measures, ``ends[r]`` where (0: s = -L/2, 1: s = +L/2),
-``index[r]`` which component, ``target_param[r]`` the parameter that holds the target
-(-1: the constant ``target_value[r]``), ``target_sign[r]`` its sign, ``extra[r]`` a quaternion for orientation
-conditions.  One compiled call evaluates the residuals and their derivatives with
-respect to both end states and every system parameter, in solve_bvp's bc/bc_jac shapes.
+``kinds[r]`` says what row r measures (a :class:`Kind`), ``ends[r]`` where (0: s = -L/2,
+1: s = +L/2), ``index[r]`` which component, and the target is affine in at most one
+parameter: target = ``target_offset[r]`` + ``target_scale[r]`` x p[``target_param[r]``]
+(``target_param[r]`` = -1: the constant ``target_offset[r]``).  ``frames[r]`` holds two
+quaternions (A, B) of a :data:`Kind.FRAME` row, whose target is an angle.  One compiled
+call evaluates the residuals and their derivatives with respect to both end states and
+every system parameter, in solve_bvp's bc/bc_jac shapes.
 """
 
 from __future__ import annotations
+
+from enum import IntEnum
 
 import numpy as np
 from numba import njit
 
 from rodbvp.equations.kernels import N_CORE, N_INPUT, NU, _core_point, _workspace
 
-VALUE, DIFFERENCE, TORQUE, FORCE_MATERIAL, FORCE_MAGNITUDE, AXIAL_TORQUE = 0, 1, 2, 3, 4, 5
-RADIUS, RADIAL_RATE, QUATERNION_NORM, ORIENTATION, SPATIAL_FORCE, SPATIAL_TORQUE = 6, 7, 8, 9, 10, 11
-PLANAR_FORCE, PARAMETER, ROTATION_Z = 12, 13, 14
+
+class Kind(IntEnum):
+    """What a condition row measures (its code in the compiled table)."""
+
+    VALUE = 0
+    DIFFERENCE = 1
+    TORQUE = 2
+    FORCE_MATERIAL = 3
+    FORCE_MAGNITUDE = 4
+    AXIAL_TORQUE = 5
+    RADIUS = 6
+    RADIAL_RATE = 7
+    QUATERNION_NORM = 8
+    #: component i of conj(A) (x) q (x) q_z(-angle) (x) conj(B), q the material frame
+    FRAME = 9
+    SPATIAL_FORCE = 10
+    SPATIAL_TORQUE = 11
+    PLANAR_FORCE = 12
+    PARAMETER = 13
+
+
+# the codes as plain integers for the compiled kernel (numba folds module globals)
+VALUE, DIFFERENCE, TORQUE, FORCE_MATERIAL = int(Kind.VALUE), int(Kind.DIFFERENCE), int(Kind.TORQUE), int(
+    Kind.FORCE_MATERIAL)
+FORCE_MAGNITUDE, AXIAL_TORQUE, RADIUS, RADIAL_RATE = int(Kind.FORCE_MAGNITUDE), int(Kind.AXIAL_TORQUE), int(
+    Kind.RADIUS), int(Kind.RADIAL_RATE)
+QUATERNION_NORM, FRAME, SPATIAL_FORCE, SPATIAL_TORQUE = int(Kind.QUATERNION_NORM), int(Kind.FRAME), int(
+    Kind.SPATIAL_FORCE), int(Kind.SPATIAL_TORQUE)
+PLANAR_FORCE, PARAMETER = int(Kind.PLANAR_FORCE), int(Kind.PARAMETER)
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def _product_matrices(p, left, right):
+    """left, right (4, 4) with p (x) x = left x and x (x) p = right x (Hamilton product)."""
+    w, x, y, z = p[0], p[1], p[2], p[3]
+    left[0, 0], left[0, 1], left[0, 2], left[0, 3] = w, -x, -y, -z
+    left[1, 0], left[1, 1], left[1, 2], left[1, 3] = x, w, -z, y
+    left[2, 0], left[2, 1], left[2, 2], left[2, 3] = y, z, w, -x
+    left[3, 0], left[3, 1], left[3, 2], left[3, 3] = z, -y, x, w
+    right[0, 0], right[0, 1], right[0, 2], right[0, 3] = w, -x, -y, -z
+    right[1, 0], right[1, 1], right[1, 2], right[1, 3] = x, w, z, -y
+    right[2, 0], right[2, 1], right[2, 2], right[2, 3] = y, -z, w, x
+    right[3, 0], right[3, 1], right[3, 2], right[3, 3] = z, y, -x, w
+
 
 @njit(cache=True, error_model="numpy")
 def _rotation_and_derivative(q, R, dR):
@@ -77,7 +122,7 @@ def _linear_in_material_quaternion(coef, qm, dqm, frame_row, twist_row, jac, r):
 
 @njit(cache=True, error_model="numpy")
 def evaluate_conditions(ya, yb, p, codes, exps, coefs, ccoef, quad,
-                        kinds, ends, index, target_param, target_value, target_sign, extra):
+                        kinds, ends, index, target_param, target_scale, target_offset, frames):
     """Residuals (k,), d/dya (k, n), d/dyb (k, n), d/dp (k, len(p)).
 
     ``p`` is the full parameter vector (nu, L, user parameters...).
@@ -99,6 +144,9 @@ def evaluate_conditions(ya, yb, p, codes, exps, coefs, ccoef, quad,
     q = np.empty(4)
     qm = np.empty(4)
     dqm = np.empty((4, 5))
+    conj_a, conj_b = np.empty(4), np.empty(4)
+    turn, dturn = np.empty(4), np.empty(4)
+    left, right, scratch = np.empty((4, 4)), np.empty((4, 4)), np.empty((4, 4))
     frame_row, plane_row, twist_row = codes[6], codes[7], codes[8]
     for r in range(k):
         kind = kinds[r]
@@ -109,30 +157,33 @@ def evaluate_conditions(ya, yb, p, codes, exps, coefs, ccoef, quad,
         grad[:] = 0.0
         uses_core = False
         subtract_target = True
-        if kind == ROTATION_Z or kind == ORIENTATION:
-            _material_quaternion(y, frame_row, twist_row, qm, dqm)
-        if kind == ROTATION_Z:
-            # component i of conj(t) (x) q with t = (cos a/2, 0, 0, sin a/2): the end frame
-            # equals the frame turned by a about z; a is the target (a parameter or a number)
+        if kind == FRAME:
+            # component i of conj(A) (x) q_m (x) P, P = q_z(-angle) (x) conj(B): zero for
+            # i = 1..3 when q_m = A (x) q_z(angle) (x) B; the angle is the row's target
             subtract_target = False
             tp = target_param[r]
-            angle = p[tp] if tp >= 0 else target_value[r]
+            angle = target_offset[r] + (target_scale[r] * p[tp] if tp >= 0 else 0.0)
             c_, s_ = np.cos(0.5 * angle), np.sin(0.5 * angle)
-            if i == 1:
-                coef = (0.0, c_, s_, 0.0)
-                dcoef = (0.0, -0.5 * s_, 0.5 * c_, 0.0)
-            elif i == 2:
-                coef = (0.0, -s_, c_, 0.0)
-                dcoef = (0.0, -0.5 * c_, -0.5 * s_, 0.0)
-            else:
-                coef = (-s_, 0.0, 0.0, c_)
-                dcoef = (-0.5 * c_, 0.0, 0.0, -0.5 * s_)
-            value = _linear_in_material_quaternion(coef, qm, dqm, frame_row, twist_row, jac, r)
-            dvalue = 0.0
             for c in range(4):
-                dvalue += dcoef[c] * qm[c]
+                conj_a[c] = frames[r, c] if c == 0 else -frames[r, c]
+                conj_b[c] = frames[r, 4 + c] if c == 0 else -frames[r, 4 + c]
+            turn[0], turn[1], turn[2], turn[3] = c_, 0.0, 0.0, -s_
+            dturn[0], dturn[1], dturn[2], dturn[3] = -0.5 * s_, 0.0, 0.0, -0.5 * c_
+            _product_matrices(conj_b, left, right)
+            post = right @ turn  # turn (x) conj(B)
+            dpost = right @ dturn
+            _product_matrices(conj_a, left, right)
+            _product_matrices(post, scratch, right)
+            coef = (left @ right)[i]
+            _product_matrices(dpost, scratch, right)
+            dcoef = (left @ right)[i]
+            _material_quaternion(y, frame_row, twist_row, qm, dqm)
+            value = _linear_in_material_quaternion(coef, qm, dqm, frame_row, twist_row, jac, r)
             if tp >= 0:
-                jp[r, tp] += dvalue
+                dvalue = 0.0
+                for c in range(4):
+                    dvalue += dcoef[c] * qm[c]
+                jp[r, tp] += target_scale[r] * dvalue
         elif kind == VALUE:
             value = y[i]
             jac[r, i] = 1.0
@@ -148,17 +199,6 @@ def evaluate_conditions(ya, yb, p, codes, exps, coefs, ccoef, quad,
                 value += y[frame_row + c] ** 2
                 jac[r, frame_row + c] = 2.0 * y[frame_row + c]
             value -= 1.0
-        elif kind == ORIENTATION:
-            # component i (1..3) of conj(t) (x) q: the rotation from the target frame
-            t0, t1, t2, t3 = extra[r, 0], extra[r, 1], extra[r, 2], extra[r, 3]
-            # conj(t) = (t0, -t1, -t2, -t3); product rows (linear in q)
-            rows = np.array([
-                [t0, t1, t2, t3],
-                [-t1, t0, t3, -t2],
-                [-t2, -t3, t0, t1],
-                [-t3, t2, -t1, t0],
-            ])
-            value = _linear_in_material_quaternion(rows[i], qm, dqm, frame_row, twist_row, jac, r)
         else:
             uses_core = True
             for c in range(N_CORE):
@@ -232,10 +272,9 @@ def evaluate_conditions(ya, yb, p, codes, exps, coefs, ccoef, quad,
                     jac[r, codes[c]] += grad[c]
             jp[r, 0] += grad[NU]
         if subtract_target:
+            value -= target_offset[r]
             if target_param[r] >= 0:
-                value -= target_sign[r] * p[target_param[r]]
-                jp[r, target_param[r]] -= target_sign[r]
-            else:
-                value -= target_sign[r] * target_value[r]
+                value -= target_scale[r] * p[target_param[r]]
+                jp[r, target_param[r]] -= target_scale[r]
         res[r] = value
     return res, ja, jb, jp

@@ -13,7 +13,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from rodbvp.bc import kernels as K
+from rodbvp.bc.kernels import Kind, evaluate_conditions
 from rodbvp.bc.conditions import END_INDEX, Condition
 from rodbvp.equations.layout import PARAMETER_NAMES
 from rodbvp.equations.system import RodEquations
@@ -101,49 +101,45 @@ class BoundaryValueProblem:
         ends = np.empty(m, dtype=np.int64)
         index = np.empty(m, dtype=np.int64)
         target_param = np.full(m, -1, dtype=np.int64)
-        target_value = np.zeros(m)
-        target_sign = np.ones(m)
-        extra = np.zeros((m, 4))
+        target_scale = np.ones(m)
+        target_offset = np.zeros(m)
+        frames = np.zeros((m, 8))
         for r, cond in enumerate(self.conditions):
             kinds[r] = cond.kind
             ends[r] = END_INDEX[cond.end]
-            if cond.kind in (K.VALUE, K.DIFFERENCE):
+            if cond.kind in (Kind.VALUE, Kind.DIFFERENCE):
                 index[r] = layout.row(cond.component)
-            elif cond.kind == K.PARAMETER:
+            elif cond.kind == Kind.PARAMETER:
                 if cond.component not in names:
                     raise ProblemDefinitionError(f"{self.name}: condition {cond.label}: no parameter {cond.component!r}")
                 index[r] = names.index(cond.component)
             else:
                 index[r] = int(cond.component)
-            if cond.kind in (K.QUATERNION_NORM, K.ORIENTATION, K.ROTATION_Z, K.SPATIAL_FORCE,
-                             K.SPATIAL_TORQUE) and not layout.frame:
+            if cond.kind in (Kind.QUATERNION_NORM, Kind.FRAME, Kind.SPATIAL_FORCE,
+                             Kind.SPATIAL_TORQUE) and not layout.frame:
                 raise ProblemDefinitionError(f"{self.name}: condition {cond.label} needs a layout with frame=True")
-            if (cond.kind == K.DIFFERENCE and layout.twist_free
+            if (cond.kind == Kind.DIFFERENCE and layout.twist_free
                     and cond.component in ("q0", "q1", "q2", "q3")):
                 raise ProblemDefinitionError(
                     f"{self.name}: condition {cond.label} compares quaternion rows, which in a "
-                    "twist-free layout are those of the twist-free frame, not of the material "
+                    "twist-free layout are those of the reference frame, not of the material "
                     "frame: close the frame with end_rotation/orientation (they turn by theta)"
                 )
-            if cond.kind == K.PLANAR_FORCE and not layout.planar:
+            if cond.kind == Kind.PLANAR_FORCE and not layout.planar:
                 raise ProblemDefinitionError(f"{self.name}: condition {cond.label} needs a planar layout")
-            if isinstance(cond.target, str):
-                if cond.target not in names:
+            parameter = cond.target_parameter
+            if parameter is not None:
+                if parameter not in names:
                     raise ProblemDefinitionError(
-                        f"{self.name}: condition {cond.label} targets parameter {cond.target!r}, "
+                        f"{self.name}: condition {cond.label} targets parameter {parameter!r}, "
                         f"which is not among {names}; add it to the parameters"
                     )
-                target_param[r] = names.index(cond.target)
-            else:
-                target_value[r] = float(cond.target)
-            extra[r] = cond.extra
-            target_sign[r] = cond.sign
-        return kinds, ends, index, target_param, target_value, target_sign, extra
+                target_param[r] = names.index(parameter)
+            target_scale[r], target_offset[r] = cond.target_affine
+            frames[r] = cond.frames
+        return kinds, ends, index, target_param, target_scale, target_offset, frames
 
     # -- solve_bvp callbacks --------------------------------------------------------
-    def _kernel_args(self):
-        return self.equations._kernel_args
-
     def fun(self, t: np.ndarray, y: np.ndarray, p: np.ndarray) -> np.ndarray:
         full = self.full_parameters(p)
         return self.equations.rhs(y, full[0], full[1])
@@ -160,9 +156,9 @@ class BoundaryValueProblem:
     def evaluate_bc(self, ya: np.ndarray, yb: np.ndarray, full: np.ndarray):
         """Residuals and (d/dya, d/dyb, d/dp_full) at the ends."""
         ends = self.equations.states(np.column_stack([ya, yb]))
-        return K.evaluate_conditions(
+        return evaluate_conditions(
             np.ascontiguousarray(ends[:, 0]), np.ascontiguousarray(ends[:, 1]),
-            np.ascontiguousarray(full, dtype=np.float64), *self._kernel_args(), *self._table,
+            np.ascontiguousarray(full, dtype=np.float64), *self.equations.kernel_args, *self._table,
         )
 
     def bc(self, ya: np.ndarray, yb: np.ndarray, p: np.ndarray) -> np.ndarray:

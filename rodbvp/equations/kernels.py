@@ -210,22 +210,24 @@ def _frame_jac(q, kappa, dq, dkappa):
 
 
 @njit(cache=True, error_model="numpy", inline="always")
-def _twist_free_terms(core, f, J, want_jac):
-    """Add the frame-rotation terms of a twist-free layout: +kappa_3 J u to u' (rows 0, 1)
-    and +kappa_3 J Pi to Pi' (rows 3, 4), J (u_1, u_2) = (-u_2, u_1); and their derivatives."""
+def _twist_free_terms(core, omega, f, J, want_jac):
+    """Add the frame-rotation terms of a twist-free layout whose reference frame turns at the
+    rate omega: +theta' J u to u' (rows 0, 1) and +theta' J Pi to Pi' (rows 3, 4), with
+    theta' = kappa_3 - omega and J (u_1, u_2) = (-u_2, u_1); and their derivatives."""
     k1, k2, k3, P1, P2 = core[0], core[1], core[2], core[3], core[4]
-    f[0] -= k3 * k2
-    f[1] += k3 * k1
-    f[3] -= k3 * P2
-    f[4] += k3 * P1
+    rate = k3 - omega
+    f[0] -= rate * k2
+    f[1] += rate * k1
+    f[3] -= rate * P2
+    f[4] += rate * P1
     if want_jac:
-        J[0, 1] -= k3
+        J[0, 1] -= rate
         J[0, 2] -= k2
-        J[1, 0] += k3
+        J[1, 0] += rate
         J[1, 2] += k1
-        J[3, 4] -= k3
+        J[3, 4] -= rate
         J[3, 2] -= P2
-        J[4, 3] += k3
+        J[4, 3] += rate
         J[4, 2] += P1
 
 
@@ -236,10 +238,11 @@ def _gather_core(y, col, codes, core):
 
 
 @njit(cache=True, error_model="numpy")
-def evaluate_system(y, nu, length, codes, exps, coefs, ccoef, quad, want_jac):
+def evaluate_system(y, nu, length, frame_rate, codes, exps, coefs, ccoef, quad, want_jac):
     """dy/dt (n, m), and with want_jac df/dy (n, n, m) and df/d(nu, L) (n, 2, m).
 
-    ``codes`` is :attr:`rodbvp.equations.layout.StateLayout.codes`.
+    ``codes`` is :attr:`rodbvp.equations.layout.StateLayout.codes`; ``frame_rate`` the
+    turning rate omega of a twist-free layout's reference frame (ignored otherwise).
     """
     n, m = y.shape
     dydt = np.zeros((n, m))
@@ -259,17 +262,17 @@ def evaluate_system(y, nu, length, codes, exps, coefs, ccoef, quad, want_jac):
     q = np.empty(4)
     cyl_row, frame_row, plane_row, twist_row = codes[5], codes[6], codes[7], codes[8]
     twist_free = twist_row >= 0
-    # the frame's angular velocity: kappa (material frame) or (u_1, u_2, 0) (twist-free)
+    # the frame's angular velocity: kappa (material frame) or (u_1, u_2, omega) (twist-free)
     spin_components = 2 if twist_free else 3
     for col in range(m):
         _gather_core(y, col, codes, core)
         _core_point(core, nu, exps, coefs, ccoef, quad, want_jac, work, f, J)
         if twist_free:
-            _twist_free_terms(core, f, J, want_jac)
-            dydt[twist_row, col] = length * core[2]
+            _twist_free_terms(core, frame_rate, f, J, want_jac)
+            dydt[twist_row, col] = length * (core[2] - frame_rate)
             if want_jac:
                 jac_y[twist_row, codes[2], col] = length
-                jac_p[twist_row, 1, col] = core[2]
+                jac_p[twist_row, 1, col] = core[2] - frame_rate
         for i in range(N_CORE):
             r = codes[i]
             if r < 0:
@@ -297,7 +300,7 @@ def evaluate_system(y, nu, length, codes, exps, coefs, ccoef, quad, want_jac):
             for i in range(4):
                 q[i] = y[frame_row + i, col]
             kappa[0], kappa[1] = core[0], core[1]
-            kappa[2] = 0.0 if twist_free else core[2]
+            kappa[2] = frame_rate if twist_free else core[2]
             _frame(q, kappa, fr)
             for i in range(7):
                 dydt[frame_row + i, col] = length * fr[i]
@@ -353,7 +356,7 @@ def observables(y, nu, codes, exps, coefs, ccoef, quad):
 
 
 @njit(cache=True, error_model="numpy")
-def equilibrium_residuals(y, dyds, nu, codes, exps, coefs, ccoef, quad):
+def equilibrium_residuals(y, dyds, nu, frame_rate, codes, exps, coefs, ccoef, quad):
     """Residuals of the equilibrium equations for a state y(s) with derivative dyds (per unit s).
 
     Rows: E_1, E_2 (eq:EL12), S_3' - kappa_2 S_1 + kappa_1 S_2 (eq:sym12), and
@@ -372,12 +375,13 @@ def equilibrium_residuals(y, dyds, nu, codes, exps, coefs, ccoef, quad):
         _gather_core(y, col, codes, core)
         _gather_core(dyds, col, codes, dcore)
         if codes[8] >= 0:
-            # twist-free rows: the material derivatives in twist-free components are
-            # u' - kappa_3 J u and Pi' - kappa_3 J Pi
-            dcore[0] += core[2] * core[1]
-            dcore[1] -= core[2] * core[0]
-            dcore[3] += core[2] * core[4]
-            dcore[4] -= core[2] * core[3]
+            # twist-free rows: the material derivatives in reference components are
+            # u' - theta' J u and Pi' - theta' J Pi, theta' = kappa_3 - omega
+            rate = core[2] - frame_rate
+            dcore[0] += rate * core[1]
+            dcore[1] -= rate * core[0]
+            dcore[3] += rate * core[4]
+            dcore[4] -= rate * core[3]
         T = _core_point(core, nu, exps, coefs, ccoef, quad, False, work, f, J)[1]
         dS3 = G[2, 0] * dcore[0] + G[2, 1] * dcore[1] + G[2, 2] * dcore[2]
         dS1 = G[0, 0] * dcore[0] + G[0, 1] * dcore[1] + G[0, 2] * dcore[2]

@@ -15,23 +15,28 @@ states reconstruct the centerline:
 * ``planar``: motion in the plane normal to e2 (kappa_1 = kappa_3 = 0, S_1' = 0), with the
   tangent angle psi and the position (x, z) -- the Euler elastica.
 
-``twist_free`` (rotationally symmetric energies only) writes the bending variables in the
-twist-free frame instead of the material frame: the frame from which the material frame is
-turned about the tangent by the accumulated twist theta, theta' = kappa_3 (a state).  With
-R(theta) the rotation by theta about the tangent, the twist-free components are
-u = R(theta) (kappa_1, kappa_2) and Pi = R(theta) (S_1', S_2'); the rows "kappa1",
-"kappa2", "dS1", "dS2" then hold u and Pi.  The equations of a rotationally symmetric
-rod are equivariant under that rotation, so u and Pi obey the material-frame equations
-plus the frame-rotation terms
+``twist_free`` (rotationally symmetric energies only) writes the bending variables in a
+reference frame instead of the material frame: a frame that turns about the tangent at the
+fixed rate ``frame_rate`` = omega, from which the material frame is turned by the angle
+theta, theta' = kappa_3 - omega (a state).  With R(theta) the rotation by theta about the
+tangent, the reference components are u = R(theta) (kappa_1, kappa_2) and
+Pi = R(theta) (S_1', S_2'); the rows "kappa1", "kappa2", "dS1", "dS2" then hold u and Pi.
+The equations of a rotationally symmetric rod are equivariant under that rotation, so u and
+Pi obey the material-frame equations plus the frame-rotation terms
 
-    u' = f_kappa(u, kappa_3, Pi) + kappa_3 J u,    Pi' = f_S'(u, kappa_3, Pi) + kappa_3 J Pi,
+    u' = f_kappa(u, kappa_3, Pi) + theta' J u,    Pi' = f_S'(u, kappa_3, Pi) + theta' J Pi,
 
-(J the quarter turn, J (a, b) = (-b, a)), and the quaternion follows the twist-free frame,
-whose angular velocity is (u_1, u_2, 0); the material frame is q (x) (cos theta/2, 0, 0,
-sin theta/2).  A helix's u turns at its torsion rate (the Bishop frame), a ring's u is
-constant: the twisted ring is then represented exactly by polynomials in s, and its
-discretisation keeps the ring's rotational symmetry (no imperfection at Michell's double
-branch point).
+(J the quarter turn, J (a, b) = (-b, a)), and the quaternion follows the reference frame,
+whose angular velocity is (u_1, u_2, omega); the material frame is q (x) (cos theta/2, 0, 0,
+sin theta/2).  Two rates matter (SPEC section 4):
+
+* omega = 0, the twist-free (Bishop) frame: a ring's and a straight rod's u are constant,
+  so they are represented exactly by polynomials in s and their discretisation keeps their
+  rotational symmetry (no imperfection at Michell's or Greenhill's double branch point);
+* omega = tau0, the Frenet frame of a helix of torsion tau0: every helix of that geometry,
+  whatever its twist, has constant u = (0, kappa0) and Pi = (kappa0 q, 0) (q = kappa_3 -
+  tau0), so the trivial branch of the helix problems keeps a tiny mesh and the collocation
+  error cannot act as an imperfection of its bifurcations.
 """
 
 from __future__ import annotations
@@ -62,8 +67,16 @@ class StateLayout:
     frame: bool = False
     planar: bool = False
     twist_free: bool = False
+    #: omega, the rate at which a twist-free layout's reference frame turns about the tangent
+    #: (0: the twist-free frame; tau0: the Frenet frame of a helix of torsion tau0)
+    frame_rate: float = 0.0
 
     def __post_init__(self) -> None:
+        if self.frame_rate != 0.0 and not self.twist_free:
+            raise LayoutError("frame_rate is the turning rate of a twist-free layout's reference "
+                              "frame: set twist_free=True or drop frame_rate")
+        if not np.isfinite(self.frame_rate):
+            raise LayoutError(f"frame_rate must be finite, got {self.frame_rate}")
         if self.planar and (self.cylindrical or self.frame):
             raise LayoutError(
                 "a planar layout reconstructs with its own tangent angle and (x, z); "
@@ -123,6 +136,11 @@ class StateLayout:
                 out[i] = y[self.names.index(name)]
         return out
 
+    @property
+    def material(self) -> StateLayout:
+        """The material-frame layout with the same reconstruction blocks."""
+        return replace(self, twist_free=False, frame_rate=0.0)
+
     def material_states(self, y: np.ndarray) -> tuple[StateLayout, np.ndarray]:
         """The states y (n, m) of this layout in the material frame: (its material-frame
         layout, states).  A twist-free layout's bending rows are turned back by theta, its
@@ -131,8 +149,7 @@ class StateLayout:
         if not self.twist_free:
             return self, np.asarray(y)
         y = np.asarray(y, dtype=float)
-        material = replace(self, twist_free=False)
-        return material, _turned(y, self, material, -y[self.row("theta")])
+        return self.material, _turned(y, self, self.material, -y[self.row("theta")])
 
     def twist_free_states(self, y: np.ndarray, theta: np.ndarray) -> np.ndarray:
         """The inverse of :meth:`material_states` for this twist-free layout: states y of
@@ -141,7 +158,7 @@ class StateLayout:
             raise LayoutError("twist_free_states needs a twist-free layout")
         y = np.asarray(y, dtype=float)
         theta = np.broadcast_to(np.asarray(theta, dtype=float), y.shape[1:])
-        out = _turned(y, replace(self, twist_free=False), self, theta)
+        out = _turned(y, self.material, self, theta)
         out[self.row("theta")] = theta
         return out
 

@@ -9,12 +9,24 @@ right-hand side (n, m), ``df_dy`` (n, n, m), ``df_dp`` (n, k, m).
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from typing import NamedTuple
 
 import numpy as np
 
 from rodbvp.energy.models import EnergyModel
 from rodbvp.equations import kernels
 from rodbvp.equations.layout import PARAMETER_NAMES, LayoutError, StateLayout
+
+
+class KernelArgs(NamedTuple):
+    """What every compiled kernel takes after the states: the layout's row codes and the
+    energy's polynomial data (:meth:`rodbvp.energy.models.EnergyModel.kernel_data`)."""
+
+    codes: np.ndarray
+    exponents: np.ndarray
+    coefficients: np.ndarray
+    curvature_coef: float
+    quadratic: np.ndarray
 
 
 @dataclass(frozen=True)
@@ -27,6 +39,8 @@ class RodEquations:
 
     energy: EnergyModel
     layout: StateLayout = field(default_factory=StateLayout)
+    #: the arguments of the compiled kernels (set on construction)
+    kernel_args: KernelArgs = field(init=False, repr=False, compare=False)
 
     def __post_init__(self) -> None:
         if self.layout.planar:
@@ -37,7 +51,7 @@ class RodEquations:
                 "section, so its equations are not equivariant and the twist-free frame does "
                 "not decouple the twist: use twist_free=False (the material frame)"
             )
-        object.__setattr__(self, "_kernel_args", (self.layout.codes, *self.energy.kernel_data()))
+        object.__setattr__(self, "kernel_args", KernelArgs(self.layout.codes, *self.energy.kernel_data()))
 
     def _check_planar(self) -> None:
         """Planar motion (kappa_1 = kappa_3 = 0) is invariant only if S_1 = S_3 = 0 there."""
@@ -70,11 +84,13 @@ class RodEquations:
 
     def rhs(self, y: np.ndarray, nu: float, length: float = 1.0) -> np.ndarray:
         """dy/dt at states y of shape (n, m)."""
-        return kernels.evaluate_system(self.states(y), float(nu), float(length), *self._kernel_args, False)[0]
+        return kernels.evaluate_system(self.states(y), float(nu), float(length), self.layout.frame_rate,
+                                       *self.kernel_args, False)[0]
 
     def rhs_and_jacobian(self, y: np.ndarray, nu: float, length: float = 1.0):
         """(dy/dt, df/dy (n, n, m), df/d(nu, L) (n, 2, m)) in one compiled pass."""
-        return kernels.evaluate_system(self.states(y), float(nu), float(length), *self._kernel_args, True)
+        return kernels.evaluate_system(self.states(y), float(nu), float(length), self.layout.frame_rate,
+                                       *self.kernel_args, True)
 
     def jacobian(self, y: np.ndarray, nu: float, length: float = 1.0):
         """(df/dy (n, n, m), df/d(nu, L) (n, 2, m))."""
@@ -85,7 +101,7 @@ class RodEquations:
     def observables(self, y: np.ndarray, nu: float) -> dict[str, np.ndarray]:
         """Material force, F^2, F.S, torques, energy density and kappa.S at every point."""
         y = np.asarray(y, dtype=np.float64)
-        table = kernels.observables(self.states(y.reshape(y.shape[0], -1)), float(nu), *self._kernel_args)
+        table = kernels.observables(self.states(y.reshape(y.shape[0], -1)), float(nu), *self.kernel_args)
         out = dict(zip(kernels.OBSERVABLES, table))
         out["hamiltonian"] = -out["energy_density"]
         return out
@@ -119,5 +135,6 @@ class RodEquations:
 
     def residuals(self, y: np.ndarray, dyds: np.ndarray, nu: float) -> dict[str, np.ndarray]:
         """E_1, E_2, the torque constraint and the S_I' consistency for y(s), y'(s)."""
-        table = kernels.equilibrium_residuals(self.states(y), self.states(dyds), float(nu), *self._kernel_args)
+        table = kernels.equilibrium_residuals(self.states(y), self.states(dyds), float(nu), self.layout.frame_rate,
+                                              *self.kernel_args)
         return dict(zip(("E1", "E2", "torque_constraint", "dS1", "dS2"), table))

@@ -22,7 +22,7 @@ F_3 = F . e3 = f cos(alpha): f > 0 is tension (Sec. IV's convention, F_3 > 0 ten
 
 from __future__ import annotations
 
-from dataclasses import dataclass, replace
+from dataclasses import dataclass
 
 import numpy as np
 
@@ -168,8 +168,10 @@ class Helix:
     def state(self, s: np.ndarray, layout: StateLayout | None = None) -> np.ndarray:
         """The exact helix in the rows of ``layout`` at arclengths s, shape (n, m).
 
-        In a twist-free layout the bending rows and the quaternion are those of the
-        twist-free frame, which coincides with the material frame at s0.
+        In a twist-free layout the bending rows and the quaternion are those of its
+        reference frame (turning at the layout's ``frame_rate`` about the tangent), which
+        coincides with the material frame at s0; with ``frame_rate`` = tau0 it is the Frenet
+        frame and the bending rows are constant.
 
         Cylindrical coordinates are about the force axis F/|F|, which is the helix axis
         for f > 0 and its reverse for f < 0 (so phi and z change sign with f).
@@ -196,14 +198,17 @@ class Helix:
             for i in range(4):
                 values[f"q{i}"] = quat[i]
             values["X"], values["Y"], values["Z"] = self.position(s)
-        material = replace(layout, twist_free=False)
-        y = np.array([values[name] for name in material.names])
-        return layout.twist_free_states(y, self.accumulated_twist(s)) if layout.twist_free else y
+        y = np.array([values[name] for name in layout.material.names])
+        if not layout.twist_free:
+            return y
+        return layout.twist_free_states(y, self.reference_angle(s, layout.frame_rate))
 
-    def accumulated_twist(self, s: np.ndarray) -> np.ndarray:
-        """theta = kappa_3 (s - s0): the material frame's turn about the tangent from the
-        twist-free frame, which coincides with it at s0 (twist-free layouts)."""
-        return self.kappa3 * (np.asarray(s, dtype=float) - self.s0)
+    def reference_angle(self, s: np.ndarray, frame_rate: float = 0.0) -> np.ndarray:
+        """theta = (kappa_3 - omega)(s - s0): the material frame's turn about the tangent from
+        a reference frame turning at the rate omega that coincides with it at s0 (twist-free
+        layouts; omega = 0 the twist-free frame, omega = tau0 the Frenet frame, where theta
+        is the twist angle of :meth:`theta`)."""
+        return (self.kappa3 - frame_rate) * (np.asarray(s, dtype=float) - self.s0)
 
     def state_derivative(self, s: np.ndarray) -> np.ndarray:
         """d/ds of the five core states of :meth:`state` in the material frame (not of a

@@ -18,7 +18,6 @@ compressive load P = the parameter ``P``: kappa_2(+-L/2) = 0, both ends on the z
 
 from __future__ import annotations
 
-from dataclasses import replace
 
 import numpy as np
 from scipy.special import ellipk
@@ -33,14 +32,15 @@ from rodbvp.equations.system import RodEquations
 
 def straight_twisted_state(layout: StateLayout, kappa3: float, length: float, t: np.ndarray) -> np.ndarray:
     """The straight rod along z from the origin with uniform twist kappa3 (in a twist-free
-    layout the frame does not turn and theta = kappa3 s carries the twist)."""
+    layout the reference frame turns at its ``frame_rate`` omega and theta = (kappa3 - omega) s
+    carries the rest of the twist)."""
     s = length * (t - T_START)
-    material = replace(layout, twist_free=False)
+    material = layout.material
     y = np.zeros((material.n, t.size))
     y[material.row("kappa3")] = kappa3
     y[material.rows("q0", "q1", "q2", "q3")] = quaternion_about_z(kappa3 * s)
     y[material.row("Z")] = s
-    return layout.twist_free_states(y, kappa3 * s) if layout.twist_free else y
+    return layout.twist_free_states(y, (kappa3 - layout.frame_rate) * s) if layout.twist_free else y
 
 
 def greenhill(support: str, twist: float, chi3: float = 1.0, length: float = 1.0,
