@@ -8,8 +8,9 @@ build unless #states + #unknowns = #conditions.
 
 from __future__ import annotations
 
-from collections.abc import Mapping, Sequence
-from dataclasses import dataclass, field
+from collections.abc import Callable, Mapping, Sequence
+from dataclasses import dataclass, field, replace
+from typing import NamedTuple
 
 import numpy as np
 
@@ -27,6 +28,31 @@ class ProblemDefinitionError(ValueError):
 
 
 @dataclass(frozen=True)
+class ParameterDomain:
+    """The open interval (lower, upper) of a parameter on which a problem is defined, and why
+    it ends there (e.g. the force axis of a helix problem is undefined at s3 = tau0)."""
+
+    lower: float = -np.inf
+    upper: float = np.inf
+    reason: str = ""
+
+    def __post_init__(self) -> None:
+        if not self.lower < self.upper:
+            raise ProblemDefinitionError(f"a parameter domain needs lower < upper, got ({self.lower}, {self.upper})")
+
+    def __contains__(self, value: float) -> bool:
+        return self.lower < value < self.upper
+
+
+class TrivialState(NamedTuple):
+    """A known solution of a problem at given parameters (the trivial branch of a symmetric
+    state: helix, straight rod, ring): its states as a function of t, and its unknowns."""
+
+    states: Callable[[np.ndarray], np.ndarray]
+    unknowns: Mapping[str, float]
+
+
+@dataclass(frozen=True)
 class BoundaryValueProblem:
     """Equations + conditions + parameters, with solve_bvp's callbacks."""
 
@@ -40,6 +66,11 @@ class BoundaryValueProblem:
     #: Scalar conditions a wrapper adds (1 for pseudo-arclength continuation, whose
     #: arclength condition closes the count).
     free_dimension: int = 0
+    #: The trivial branch, where the problem has one: full parameters (by name) -> the known
+    #: solution there (continuation can check that it stays on it).
+    trivial: Callable[[Mapping[str, float]], TrivialState] | None = field(default=None, compare=False)
+    #: Where the problem is defined, per parameter (a continuation stops at the edge, saying why).
+    domain: Mapping[str, ParameterDomain] = field(default_factory=dict)
 
     def __post_init__(self) -> None:
         names = self.parameter_names
@@ -84,13 +115,16 @@ class BoundaryValueProblem:
         unknown = set(values) - set(self.parameter_names)
         if unknown:
             raise ProblemDefinitionError(f"{self.name}: no parameters {sorted(unknown)}")
-        return BoundaryValueProblem(self.equations, self.conditions, {**self.parameters, **values},
-                                    self.unknowns, self.name, self.gauges, self.free_dimension)
+        return replace(self, parameters={**self.parameters, **values})
 
     def with_unknowns(self, unknowns: Sequence[str], free_dimension: int = 0) -> BoundaryValueProblem:
         """The same problem with other unknowns, leaving ``free_dimension`` conditions to a wrapper."""
-        return BoundaryValueProblem(self.equations, self.conditions, self.parameters, tuple(unknowns),
-                                    self.name, self.gauges, free_dimension)
+        return replace(self, unknowns=tuple(unknowns), free_dimension=free_dimension)
+
+    @property
+    def held_parameters(self) -> tuple[str, ...]:
+        """The parameters held at their values (the candidates for continuation)."""
+        return tuple(name for name in self.parameter_names if name not in self.unknowns)
 
     # -- the compiled condition table --------------------------------------------
     def _build_table(self):

@@ -18,12 +18,14 @@ compressive load P = the parameter ``P``: kappa_2(+-L/2) = 0, both ends on the z
 
 from __future__ import annotations
 
+from collections.abc import Mapping
+
 
 import numpy as np
 from scipy.special import ellipk
 
 from rodbvp.bc import conditions as C
-from rodbvp.bvp.problem import T_END, T_START, BoundaryValueProblem
+from rodbvp.bvp.problem import T_END, T_START, BoundaryValueProblem, TrivialState
 from rodbvp.energy.models import EnergyModel, isotropic_kirchhoff
 from rodbvp.equations.layout import StateLayout
 from rodbvp.equations.rotations import quaternion_about_z
@@ -45,7 +47,7 @@ def straight_twisted_state(layout: StateLayout, kappa3: float, length: float, t:
 
 def greenhill(support: str, twist: float, chi3: float = 1.0, length: float = 1.0,
               nodes: int = 201, fix_rotation: bool = False,
-              twist_free: bool = True) -> tuple[BoundaryValueProblem, tuple]:
+              twist_free: bool = True, energy: EnergyModel | None = None) -> tuple[BoundaryValueProblem, tuple]:
     """Greenhill's problem (``support`` = "clamped" or "hinged") at axial torque
     s3 = chi3 * twist / length, and the straight solution as (t, y, p).
 
@@ -87,10 +89,17 @@ def greenhill(support: str, twist: float, chi3: float = 1.0, length: float = 1.0
     if fix_rotation:
         conditions = [c for c in conditions if c.label != "y(end)"] + C.value("kappa1", "start", 0.0)
         gauges = gauges + ("kappa1(-L/2) = 0: the rotation about z (y(+L/2) = 0 then holds by symmetry)",)
+
+    def trivial(values: Mapping[str, float]) -> TrivialState:
+        """The straight rod at the control's twist (kappa3 = twist / L, or M / chi3)."""
+        k3 = values["twist"] / length if support == "clamped" else values["M"] / chi3
+        return TrivialState(lambda tt: straight_twisted_state(layout, k3, length, np.asarray(tt, dtype=float)),
+                            {"nu": 0.5 * chi3 * k3 ** 2})
+
     problem = BoundaryValueProblem(equations, conditions, parameters, name=f"Greenhill {support}",
-                                   gauges=gauges)
+                                   gauges=gauges, trivial=trivial)
     t = np.linspace(T_START, T_END, nodes)
-    return problem, (t, straight_twisted_state(layout, kappa3, length, t), np.array([nu]))
+    return problem, (t, trivial(parameters).states(t), np.array([nu]))
 
 
 def elastica_end_rotation(load: float, length: float = 1.0) -> float:
@@ -120,8 +129,17 @@ def elastica_pinned(load: float, length: float = 1.0, energy: EnergyModel | None
     conditions = (C.value("kappa2", "start", 0.0) + C.value("kappa2", "end", 0.0)
                   + C.value("x", "start", 0.0) + C.value("z", "start", 0.0) + C.value("x", "end", 0.0)
                   + C.compressive_load("P"))
+    def straight(values: Mapping[str, float]) -> TrivialState:
+        """The straight rod along z under the load: F_3 = nu = -P."""
+        def states(tt: np.ndarray) -> np.ndarray:
+            tt = np.asarray(tt, dtype=float)
+            y = np.zeros((layout.n, tt.size))
+            y[layout.row("z")] = length * (tt - T_START)
+            return y
+        return TrivialState(states, {"nu": -values["P"]})
+
     problem = BoundaryValueProblem(equations, conditions, {"nu": -load, "L": length, "P": load},
-                                   name="pinned elastica")
+                                   name="pinned elastica", trivial=straight)
     t = np.linspace(T_START, T_END, nodes)
     phase = np.pi * (t - T_START)
     psi = amplitude * np.cos(phase)
