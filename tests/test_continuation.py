@@ -5,16 +5,14 @@ import numpy as np
 import pytest
 
 from rodbvp.cli import main
-from rodbvp.continuation.branch import (
+from rodbvp.continuation import (
     BranchWriter,
+    Continuation,
+    ContinuationSettings,
     load_solution,
     read_points,
     read_special_points,
-)
-from rodbvp.continuation.engine import (
-    DOUBLE_KERNEL_RATIO,
-    Continuation,
-    ContinuationSettings,
+    Stop,
 )
 from rodbvp.problems.helix_problems import twisted_ring
 from rodbvp.problems.straight_rod import clamped_strip, elastica_load, elastica_pinned
@@ -28,7 +26,8 @@ LOCATION_RTOL = 1e-8
 
 def _bps(folder, branch=1):
     special = read_special_points(folder)
-    return special[(special["type"] == "BP") & (special["branch"] == branch)]["value"].to_numpy()
+    located = special[(special["type"] == "BP") & (special["branch"] == branch) & (special["status"] == "located")]
+    return located["value"].to_numpy()
 
 
 @pytest.mark.slow
@@ -90,7 +89,9 @@ def test_michell_ring_run(tmp_path):
     buckled = points[points["branch"] == 2]
     assert len(buckled) > 10 and buckled["amplitude"].max() > 1.0
     assert not (special[special["branch"] == 2]["type"] == "BP").any()
-    assert buckled["sigma_min"].iloc[1:].min() > DOUBLE_KERNEL_RATIO * 1e3
+    # regular all along: sigma_min stays of the order of its values away from the BP
+    # (0.009 to 0.54 when measured), nowhere near a zero
+    assert buckled["sigma_min"].iloc[1:].min() > 1e-3
     full, _ = twisted_ring(10.0, chi3=1.0)
     for point in buckled["point"]:
         stored = load_solution(tmp_path, 2, int(point))
@@ -165,7 +166,7 @@ def test_interrupted_branch_resumes(tmp_path):
     np.testing.assert_allclose(_bps(tmp_path)[:2], np.pi ** 2 * np.array([1, 4]), rtol=LOCATION_RTOL)
     labels = read_special_points(tmp_path)["label"]
     assert labels.is_unique
-    assert branch.stop_reason.startswith("P reached")
+    assert branch.stop is Stop.BOUND and "P reached the bound 50" in branch.stop_reason
 
 
 def test_bad_config_is_refused(tmp_path):

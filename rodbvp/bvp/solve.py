@@ -27,6 +27,10 @@ CHECK_POINTS = 2001
 #: A check passes when its measure is below CHECK_FACTOR x tol: solve_bvp controls an
 #: RMS residual per interval, the checks look at maxima on a finer grid.
 CHECK_FACTOR = 1e3
+#: solve_bvp's status when it would need more than max_nodes nodes, and when its iterations
+#: end without meeting the end-condition tolerance.
+MAX_NODES_STATUS = 1
+BC_TOL_STATUS = 3
 
 
 class ConvergenceError(RuntimeError):
@@ -173,12 +177,49 @@ def _verdict(diagnostics: dict[str, float], tol: float) -> str:
 
 def solve(problem: BoundaryValueProblem, guess, tol: float = DEFAULT_TOL,
           max_nodes: int = DEFAULT_MAX_NODES, raise_on_failure: bool = False,
-          verbose: int = 0) -> Solution:
-    """Solve ``problem`` from ``guess``: a :class:`Solution` (warm start) or (t, y, p).
+          verbose: int = 0, fixed_mesh: bool = False, newton_tol: float | None = None) -> Solution:
+    """Solve ``problem`` from ``guess``.
 
-    Returns a :class:`Solution` whose ``converged`` says whether solve_bvp succeeded and
-    every check passed (``failure`` says why not); with ``raise_on_failure`` a failure
-    raises :class:`ConvergenceError` instead.  Nothing is printed unless ``verbose``.
+    Parameters
+    ----------
+    problem : BoundaryValueProblem
+    guess : Solution or (t, y, p)
+        A previous solution (warm start: mesh, values, unknown parameters) or arrays: the
+        mesh t (m,) in [-1/2, 1/2], states y (n, m), unknowns p (k,).
+    tol : float
+        solve_bvp's tolerance (relative collocation residual); the checks allow
+        ``CHECK_FACTOR`` x tol on the fine grid.
+    max_nodes : int
+        Limit of the adaptive mesh.
+    raise_on_failure : bool
+        Raise :class:`ConvergenceError` instead of returning an unconverged solution.
+    verbose : int
+        solve_bvp's verbosity (nothing is printed by default).
+    fixed_mesh : bool
+        Keep the guess's mesh: solve the collocation equations on it without refining (the
+        correctors that locate special points use one mesh, so that the test functions are
+        smooth functions of the parameter); the checks decide whether it is fine enough.
+    newton_tol : float, optional
+        With ``fixed_mesh``: solve the collocation equations and the end conditions to this
+        tolerance (tighter than ``tol``, which the checks still use).  Near a branch point the
+        Jacobian is nearly singular and a Newton iterate stopped at residual r sits ~ r / sigma
+        off the solution along the bifurcation mode; the correctors that locate it stop at
+        round-off instead.
+
+    Returns
+    -------
+    Solution
+        ``converged`` says whether solve_bvp succeeded and every check passed, ``failure``
+        says why not.
+
+    Examples
+    --------
+    >>> from rodbvp.exact.helix import Helix
+    >>> from rodbvp.problems.helix_problems import force_axis_problem
+    >>> problem, guess = force_axis_problem(Helix(alpha=0.7, s3=1.2), "a")
+    >>> solution = solve(problem, guess)
+    >>> solution.converged, round(solution.nu, 6) == round(Helix(alpha=0.7, s3=1.2).tension, 6)
+    (True, True)
     """
     if isinstance(guess, Solution):
         t, y, p = guess.t, guess.y, guess.p
@@ -189,14 +230,20 @@ def solve(problem: BoundaryValueProblem, guess, tol: float = DEFAULT_TOL,
     p = np.asarray(p, dtype=float)
     if y.shape != (problem.equations.layout.n, t.size):
         raise ValueError(f"guess has shape {y.shape}, the problem needs ({problem.equations.layout.n}, {t.size})")
-    result = solve_bvp(problem.fun, problem.bc, t, y, p if p.size else None, tol=tol,
-                       max_nodes=max_nodes, fun_jac=problem.fun_jac, bc_jac=problem.bc_jac,
-                       verbose=verbose)
+    newton = tol if newton_tol is None or not fixed_mesh else newton_tol
+    result = solve_bvp(problem.fun, problem.bc, t, y, p if p.size else None, tol=newton,
+                       max_nodes=t.size if fixed_mesh else max_nodes, fun_jac=problem.fun_jac,
+                       bc_jac=problem.bc_jac, verbose=verbose, bc_tol=newton)
     p_out = result.p if result.p is not None else np.zeros(0)
     solution = Solution(problem, result.x, result.y, p_out, result.status, result.message, result.niter,
                         interval_residuals=result.rms_residuals)
     solution.diagnostics = check(solution, tol)
-    failure = "" if result.success else f"solve_bvp: {result.message}"
+    # on a fixed mesh, "the maximum number of mesh nodes is exceeded" only says that
+    # solve_bvp would refine, and with a Newton tolerance at round-off its iterations may end
+    # short of it: the solution on the mesh stands if it passes the checks
+    refused = (MAX_NODES_STATUS, BC_TOL_STATUS) if newton_tol is not None else (MAX_NODES_STATUS,)
+    refinement_refused = fixed_mesh and result.status in refused
+    failure = "" if result.success or refinement_refused else f"solve_bvp: {result.message}"
     if solution.failure:
         failure = f"{failure}; {solution.failure}" if failure else solution.failure
     verdict = _verdict(solution.diagnostics, tol)

@@ -13,6 +13,7 @@ written.
 from __future__ import annotations
 
 import csv
+import itertools
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -20,7 +21,7 @@ import numpy as np
 import pandas as pd
 
 #: Columns every row has, in this order; parameters and measures follow.
-BASE_COLUMNS = ("branch", "point", "label", "type", "step", "ds", "parameter", "value",
+BASE_COLUMNS = ("branch", "point", "label", "type", "status", "step", "ds", "parameter", "value",
                 "s3", "f", "j", "nu", "energy", "L")
 #: Point types (AUTO's names; "" is a regular point).
 POINT_TYPES = ("EP", "LP", "BP", "UZ", "")
@@ -55,6 +56,15 @@ class BranchWriter:
 
     def solution_path(self, branch: int, point: int) -> Path:
         return self.folder / "solutions" / f"b{branch}_p{point}.npz"
+
+    def branch_ids(self):
+        """Branch numbers after the highest one already in the folder: 1, 2, ... for a new one."""
+        start = 1
+        if self.points_path.exists() and self.points_path.stat().st_size:
+            branches = pd.read_csv(self.points_path, usecols=["branch"])["branch"]
+            if len(branches):
+                start = int(branches.max()) + 1
+        return itertools.count(start)
 
     def new_label(self) -> int:
         label = self._next_label

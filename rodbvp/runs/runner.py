@@ -36,12 +36,9 @@ from pathlib import Path
 import numpy as np
 
 from rodbvp.continuation.branch import BranchWriter, read_points, read_special_points
-from rodbvp.continuation.engine import (
-    Branch,
-    Continuation,
-    ContinuationError,
-    ContinuationSettings,
-)
+from rodbvp.continuation.engine import Continuation, ContinuationError
+from rodbvp.continuation.points import Branch, BranchScales
+from rodbvp.continuation.settings import ContinuationSettings, SettingsError
 from rodbvp.runs.problems import PROBLEMS
 
 #: Config sections and the keys each may hold (besides problem builder arguments).
@@ -85,12 +82,10 @@ def settings_from(table: dict, section: str = "continuation") -> ContinuationSet
     allowed = {f.name for f in fields(ContinuationSettings)} - {"events", "stop_when"}
     values = {k: v for k, v in table.items() if k not in ("parameter", "direction")}
     _check_keys(section, values, allowed)
-    if "bounds" in values:
-        bounds = values["bounds"]
-        if len(bounds) != 2 or bounds[0] >= bounds[1]:
-            raise ConfigError(f"[{section}] bounds must be [lower, upper] with lower < upper, got {bounds}")
-        values["bounds"] = (float(bounds[0]), float(bounds[1]))
-    return ContinuationSettings(**values)
+    try:
+        return ContinuationSettings(**values)
+    except SettingsError as error:
+        raise ConfigError(f"[{section}] {error}") from None
 
 
 def build_problem(table: dict):
@@ -141,11 +136,12 @@ def run_config(path: Path | str, out: Path | str | None = None, progress: bool =
     started = time.perf_counter()
     resuming = (folder / "points.csv").exists() and not (folder / "summary.json").exists()
     writer = BranchWriter(folder)
-    engine = Continuation(problem, parameter, settings, writer, progress=progress)
     try:
+        engine = Continuation(problem, parameter, settings, writer, progress=progress)
         if resuming:
             primary = engine.resume(folder, branch_id=1)
             primary.points, primary.rows = _reload_points(engine, folder, 1)
+            primary.scales = BranchScales.of(primary.points[0].solution)
         else:
             primary = engine.run(engine.start_point(guess), direction=direction)
     except ContinuationError as error:
@@ -154,12 +150,13 @@ def run_config(path: Path | str, out: Path | str | None = None, progress: bool =
     if switch:
         switch_settings = dict(cont)
         switch_settings.update({k: v for k, v in switch.items() if k not in ("at", "senses", "problem")})
-        engine.settings = settings_from(switch_settings, "switch")
+        new_settings = settings_from(switch_settings, "switch")
         other = None
         if "problem" in switch:
             other, _ = build_problem({**config["problem"], **switch["problem"]})
         for bp in _switch_targets(primary, switch.get("at", [1])):
-            branches += engine.switch(primary, bp, senses=tuple(switch.get("senses", (1.0,))), problem=other)
+            branches += engine.switch(primary, bp, senses=tuple(switch.get("senses", (1.0,))), problem=other,
+                                      settings=new_settings)
     elapsed = time.perf_counter() - started
     _summarise(folder, name, parameter, branches, elapsed, config.get("plot", {}))
     return folder
@@ -173,11 +170,13 @@ def _reload_points(engine: Continuation, folder: Path, branch_id: int) -> tuple[
 
     rows = read_points(folder)
     rows = rows[rows["branch"] == branch_id].sort_values("point")
-    points, previous = [], None
+    points, previous, scales = [], None, None
     for _, row in rows.iterrows():
         data = load_solution(folder, branch_id, int(row["point"]))
         engine.check_stored(data, folder)
-        point = engine.analyse(Solution(engine.extended, data["t"], data["y"], data["p"]), previous)
+        solution = Solution(engine.extended, data["t"], data["y"], data["p"])
+        scales = BranchScales.of(solution) if scales is None else scales
+        point = engine.analyse(solution, previous, scales)
         point.type, point.label = row["type"], row["label"] if row["type"] else None
         point.kernel_dimension = int(row.get("kernel_dimension", 0) or 0)
         previous = point.tangent

@@ -1,0 +1,158 @@
+"""Locating a root or a minimum of a scalar measure on an interval: the one locator that the
+critical points of the linearised problem (:mod:`rodbvp.bvp.critical`) and the special points
+of a continuation (:mod:`rodbvp.continuation.events`) share.
+
+The measures are expensive (each evaluation solves or linearises a BVP) and may fail to
+evaluate: a corrector solved at a branch point meets a singular Jacobian, because the branch
+point is where it is singular, and one solved within d of it carries round-off amplified by
+the Jacobian's condition number ~1/d.  Brent's inverse interpolation can land on the root to
+round-off long before the bracket has shrunk.  :func:`root_on` therefore treats a failed
+evaluation inside a sign-changing bracket as a hit of the root, and confirms it by the sign
+change across [x - h, x + h] at the first of h = xtol, 10 xtol, 100 xtol, ... where both
+sides evaluate, instead of discarding what was found.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass
+
+import numpy as np
+from scipy.optimize import brentq, minimize_scalar
+
+#: Relative tolerance in x of Brent's root finder (4 eps, scipy's smallest allowed).
+ROOT_RTOL = 4 * np.finfo(float).eps
+#: How far from a failed evaluation the sign change is confirmed: h = xtol x 10^k, k < this.
+CONFIRM_WIDENINGS = 4
+
+
+class LocationError(RuntimeError):
+    """A root or minimum that could not be located; ``bracket`` is what is known."""
+
+    def __init__(self, message: str, bracket: tuple[float, float]) -> None:
+        super().__init__(message)
+        self.bracket = bracket
+
+
+class _FailedTrial(Exception):
+    def __init__(self, x: float, error: Exception) -> None:
+        super().__init__(str(error))
+        self.x, self.error = x, error
+
+
+@dataclass(frozen=True)
+class Located:
+    """A located root or minimum: where, the measure there, and the bracket it came from."""
+
+    x: float
+    value: float
+    bracket: tuple[float, float]
+
+
+def root_on(measure: Callable[[float], float], a: float, b: float, xtol: float,
+            fa: float | None = None, fb: float | None = None) -> Located:
+    """The root of ``measure`` in [a, b], where it changes sign, to ``xtol`` in x.
+
+    ``fa``, ``fb`` are the measure at the ends when already known.  An evaluation that raises
+    (``RuntimeError`` or ``ValueError``) at x is taken as the root to round-off when the
+    measure has opposite signs at x - xtol and x + xtol; otherwise :class:`LocationError`.
+    """
+    fa = measure(a) if fa is None else fa
+    fb = measure(b) if fb is None else fb
+    if not fa * fb < 0:
+        raise LocationError(f"no sign change on [{a:.12g}, {b:.12g}]: the measure is {fa:.3g} and {fb:.3g} "
+                            "at the ends; move or widen the interval", (a, b))
+
+    def guarded(x: float) -> float:
+        if x == a:
+            return fa
+        if x == b:
+            return fb
+        try:
+            return measure(x)
+        except (RuntimeError, ValueError) as error:
+            raise _FailedTrial(x, error) from error
+
+    try:
+        x = brentq(guarded, a, b, xtol=xtol, rtol=ROOT_RTOL)
+    except _FailedTrial as failed:
+        return _around_failure(measure, failed, a, b, xtol)
+    return Located(x, measure(x), (a, b))
+
+
+def _around_failure(measure: Callable[[float], float], failed: _FailedTrial, a: float, b: float,
+                    xtol: float) -> Located:
+    """A root hit by an evaluation that failed: confirmed by a sign change across it."""
+    x = failed.x
+    for k in range(CONFIRM_WIDENINGS):
+        h = xtol * 10.0 ** k
+        left, right = max(a, x - h), min(b, x + h)
+        try:
+            f_left, f_right = measure(left), measure(right)
+        except (RuntimeError, ValueError):
+            continue
+        if f_left * f_right > 0:
+            break
+        best = left if abs(f_left) <= abs(f_right) else right
+        return Located(best, min(f_left, f_right, key=abs), (left, right))
+    raise LocationError(f"the measure cannot be evaluated at {x:.12g} ({failed.error}), and no sign change "
+                        f"across it confirms a root there", (a, b)) from None
+
+
+def stencil_root(measure: Callable[[float], float], x0: float, h: float, a: float, b: float
+                 ) -> tuple[float, np.ndarray, np.ndarray]:
+    """Refine a root near ``x0`` from four samples at x0 + h (-2, -1, 1, 2) (shifted to stay in
+    [a, b]): the root of their cubic interpolant nearest x0, and the samples (xs, values).
+
+    For measures that cannot be evaluated close to their root (a corrector at a branch point,
+    whose round-off grows like 1 / distance), the samples keep their distance h and the
+    interpolant, exact to O(h^4), carries the precision.
+    """
+    offsets = np.array([-2.0, -1.0, 1.0, 2.0])
+    shift = min(0.0, (b - x0) / h - offsets[-1]) + max(0.0, (a - x0) / h - offsets[0])
+    xs = x0 + h * (offsets + shift)
+    try:
+        values = np.array([measure(x) for x in xs])
+    except (RuntimeError, ValueError) as error:
+        raise LocationError(f"the measure cannot be evaluated around {x0:.12g}: {error}", (a, b)) from None
+    roots = np.roots(np.polyfit((xs - x0) / h, values, 3))
+    real = roots[np.abs(roots.imag) < 1e-9].real
+    inside = real[(real >= (xs[0] - x0) / h) & (real <= (xs[-1] - x0) / h)]
+    if inside.size == 0:
+        raise LocationError(f"the cubic through the samples around {x0:.12g} has no root among them "
+                            f"(values {values})", (a, b))
+    return float(x0 + h * inside[np.argmin(np.abs(inside))]), xs, values
+
+
+def lagrange_weights(xs: np.ndarray, x: float) -> np.ndarray:
+    """Weights w with sum_k w_k f(xs_k) the polynomial interpolant of f at x."""
+    xs = np.asarray(xs, dtype=float)
+    weights = np.ones(xs.size)
+    for k in range(xs.size):
+        for j in range(xs.size):
+            if j != k:
+                weights[k] *= (x - xs[j]) / (xs[k] - xs[j])
+    return weights
+
+
+def minimum_on(measure: Callable[[float], float], a: float, b: float, samples: int,
+               xtol: float) -> Located:
+    """The smallest minimum of ``measure`` on [a, b]: the best of ``samples`` interior
+    samples, refined by Brent's minimiser to ``xtol`` in x.  Evaluations that raise count as
+    +inf (the minimum is not there)."""
+
+    def guarded(x: float) -> float:
+        try:
+            return measure(x)
+        except (RuntimeError, ValueError):
+            return np.inf
+
+    grid = np.linspace(a, b, samples + 2)
+    values = [guarded(x) for x in grid[1:-1]]
+    if not np.isfinite(values).any():
+        raise LocationError(f"the measure cannot be evaluated anywhere inside [{a:.12g}, {b:.12g}]", (a, b))
+    best = int(np.argmin(values)) + 1
+    lower, upper = float(grid[best - 1]), float(grid[best + 1])
+    result = minimize_scalar(guarded, bounds=(lower, upper), method="bounded", options={"xatol": xtol})
+    x = float(result.x) if np.isfinite(result.fun) and result.fun <= values[best - 1] else float(grid[best])
+    return Located(x, guarded(x), (lower, upper))

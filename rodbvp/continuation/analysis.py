@@ -1,0 +1,60 @@
+"""The analysis of a point on a branch: its tangent and test functions.
+
+At a solution of the extended problem (the continuation parameter an unknown, one condition
+short) the shooting matrix M (c x (c+1), :func:`~rodbvp.bvp.linearized.linearize`) is taken in
+the branch's scaled coordinates v = W u.  Then
+
+* the tangent is the null vector of M (its last right singular vector), oriented along the
+  previous tangent (or by the requested sense of the parameter at a start);
+* the fold test is the tangent's parameter component (it changes sign at an LP);
+* the branch-point test is sign(det A) sigma_min(A) for the bordered matrix A = [M; tangent],
+  which is regular at folds and singular at branch points, where its sign changes (a simple
+  BP); a symmetry-induced double kernel leaves the sign unchanged and shows as a V-shaped
+  minimum of sigma_min(A);
+* the singular values of A are kept whole: a located branch point is confirmed, and its
+  kernel dimension counted, by comparing each of them with its values at the neighbouring
+  points (:mod:`rodbvp.continuation.events`), a scale every problem carries with it.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Mapping
+
+import numpy as np
+
+from rodbvp.bvp.linearized import linearize
+from rodbvp.bvp.solve import Solution
+from rodbvp.continuation.points import BranchScales, Point
+
+
+def oriented(vector: np.ndarray, previous: np.ndarray | None, orientation: float = 1.0) -> np.ndarray:
+    """``vector`` with the sign that continues ``previous`` (or, without one, that makes its
+    parameter component have the sign of ``orientation``)."""
+    if previous is not None:
+        return vector * np.sign(vector @ previous or 1.0)
+    return vector * orientation * np.sign(vector[-1] or 1.0)
+
+
+def analyse(solution: Solution, scales: BranchScales, variational_steps: int,
+            previous_tangent: np.ndarray | None = None, orientation: float = 1.0,
+            events: Mapping[str, Callable[[Solution], float]] | None = None) -> Point:
+    """The :class:`Point` of a solution of the extended problem: tangent (oriented along
+    ``previous_tangent``, or by ``orientation`` without one), test functions, events, and the
+    recorded variational solution (the predictor's perturbation)."""
+    lin = linearize(solution, steps=variational_steps, record=True)
+    scaled = lin.matrix / scales.weights
+    _, _, vt = np.linalg.svd(scaled)
+    tangent = oriented(vt[-1], previous_tangent, orientation)
+    bordered = np.vstack([scaled, tangent])
+    sign, _ = np.linalg.slogdet(bordered)
+    sigma = np.linalg.svd(bordered, compute_uv=False)
+    values = {name: float(fn(solution)) for name, fn in (events or {}).items()}
+    return Point(solution, tangent, float(sign * sigma[-1]), sigma, events=values, linearization=lin)
+
+
+def null_space(point: Point, scales: BranchScales, dimension: int) -> np.ndarray:
+    """The ``dimension`` + 1 right singular vectors of the scaled shooting matrix with the
+    smallest singular values (columns): at a BP of kernel dimension k they span the branch
+    tangent and the k bifurcation directions."""
+    _, _, vt = np.linalg.svd(point.linearization.matrix / scales.weights)
+    return vt[-(1 + dimension):].T

@@ -1,0 +1,228 @@
+"""Special points as events: what crosses between two accepted points, and how it is located
+and confirmed on the segment between them (:class:`~rodbvp.continuation.segment.Segment`).
+
+Each detector has a ``kind`` (AUTO's type), ``crossed(before, previous, new)`` and
+``locate(segment, previous, new) -> Finding``; a new detector is a new class.
+
+* :class:`Fold` (LP): the tangent's parameter component changes sign.
+* :class:`BranchPoint` (BP): sign(det A) sigma_min(A) changes sign (A the bordered matrix).
+* :class:`DoubleKernel` (BP): sigma_min(A) dips without a sign change -- a symmetry-induced
+  kernel of dimension two (the isotropic straight rod, the ring), where no determinant
+  changes sign; located as the minimum of sigma_min.
+* :class:`UserEvent` (UZ): a user measure changes sign.
+* :class:`Bound` (EP): the parameter reaches a bound or the edge of the problem's domain.
+
+**No label without proof.**  A sign change is not yet a branch point: the bordered matrix's
+determinant also changes sign where the tangent's orientation flips or the corrector crossed
+to another branch, without any singular value vanishing.  A located branch point is confirmed
+only where singular values of A vanish, judged against the problem's own scale: near a zero at
+lambda*, sigma_k(lambda) ~ c_k |lambda - lambda*| for the vanishing ones, so at a point located
+to delta ~ 1e-10 ds their ratio to the values at the segment's ends (at distances ~ds) is
+~1e-10, while the singular values that do not vanish keep a ratio of order one.  A ratio below
+CONFIRM_RATIO counts a singular value as vanishing: 1e-4 leaves six orders of margin above a
+converged location and four below the ratio of a sign change without a zero.  The kernel
+dimension is the number of vanishing singular values; a sign change whose smallest singular
+value does not vanish is kept as "unconfirmed", with its numbers, and labels nothing.
+(A threshold against sigma_max alone does not scale: on a nearly straight helix every
+singular value is small, sigma ~ kappa0^2, and sigma_min / sigma_max < 1e-6 at regular points.)
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass
+
+from rodbvp.bvp.locate import LocationError, minimum_on, root_on, stencil_root
+from rodbvp.bvp.solve import Solution
+from rodbvp.continuation.points import BRACKETED, LOCATED, UNCONFIRMED, Point, SpecialPoint
+from rodbvp.continuation.segment import Segment
+
+#: A singular value at a located point vanishes when it is below this fraction of its value
+#: at the neighbouring points (module docstring).
+CONFIRM_RATIO = 1e-4
+#: A local minimum of sigma_min is a candidate double kernel when it is below this fraction of
+#: its larger neighbour: a V-shaped |c (lambda - lambda*)| sampled at three points, the middle
+#: one nearest to lambda*, gives at most 1/3 (1/2 with steps that grow by 1.5 between them),
+#: while a smooth minimum of a non-vanishing sigma sampled at steps much shorter than its
+#: curvature radius gives nearly 1.
+DIP_DEPTH = 0.5
+#: Interior samples of sigma_min that bracket its minimum before Brent refines it.
+MINIMUM_SAMPLES = 7
+#: Where Brent stops when locating a branch point, relative to the segment, and the spacing
+#: of the four correctors whose cubic gives the root.  Near a branch point a corrector carries
+#: round-off amplified by its Jacobian's condition number, ~ e / d at a distance d, which moves
+#: the BP test at first order at a transcritical point (measured on the family III point of
+#: problem (a) at alpha = pi/4: e ~ 1e-15 in tau x delta, so the noise swamps the test function
+#: tau ~ 0.2 d below d ~ 1e-7 ds).  Brent stops at 1e-5 ds, well above that; the stencil at
+#: 1e-4 ds keeps the noise at ~1e-11 in tau, ~1e-10 ds in the root, and its cubic interpolant
+#: (exact to ~(1e-4 ds)^4) gives the root, where the stored point is the interpolant of the
+#: four correctors.
+BP_BRENT_RTOL = 1e-5
+BP_STENCIL_RTOL = 1e-4
+
+
+@dataclass
+class Finding:
+    """What locating a crossing gave: the located point (None when not located or not
+    confirmed) and its record."""
+
+    point: Point | None
+    special: SpecialPoint
+
+
+def vanishing(located: Point, references: list[Point]) -> int:
+    """The number of singular values of the bordered matrix at ``located`` that vanish: the
+    k-th smallest counts while it is below CONFIRM_RATIO times its largest value at the
+    ``references`` (module docstring)."""
+    count = 0
+    for k in range(1, located.singular_values.size + 1):
+        scale = max(ref.singular_values[-k] for ref in references)
+        if located.singular_values[-k] <= CONFIRM_RATIO * scale:
+            count += 1
+        else:
+            break
+    return count
+
+
+def _bracketed(kind: str, previous: Point, new: Point, error: Exception, event: str = "") -> Finding:
+    lo, hi = previous.parameter, new.parameter
+    return Finding(None, SpecialPoint(kind, None, 0.5 * (lo + hi), event=event, status=BRACKETED,
+                                      bracket=(lo, hi), message=f"not located: {error}"))
+
+
+def _root(kind: str, segment: Segment, previous: Point, new: Point, measure: Callable[[Point], float],
+          event: str = "") -> Finding:
+    """Locate the root of ``measure`` on the segment; a failure keeps the bracket."""
+    try:
+        found = root_on(lambda delta: measure(segment.at(delta)), 0.0, segment.length, segment.xtol,
+                        fa=measure(previous), fb=measure(new))
+        point = segment.at(found.x)
+    except (LocationError, RuntimeError) as error:
+        return _bracketed(kind, previous, new, error, event)
+    point.ds = found.x
+    return Finding(point, SpecialPoint(kind, None, point.parameter, event=event, status=LOCATED,
+                                       bracket=(previous.parameter, new.parameter),
+                                       test=float(measure(point))))
+
+
+class Fold:
+    """LP: the parameter component of the tangent changes sign."""
+
+    kind = "LP"
+    #: the segment it is located on starts at the previous point (DoubleKernel: the one before)
+    starts_before = False
+
+    def crossed(self, before: Point | None, previous: Point, new: Point) -> bool:
+        return previous.lp_test * new.lp_test < 0
+
+    def locate(self, segment: Segment, before: Point | None, previous: Point, new: Point) -> Finding:
+        return _root(self.kind, segment, previous, new, lambda pt: pt.lp_test)
+
+
+class BranchPoint:
+    """BP (simple kernel): sign(det A) sigma_min(A) changes sign; confirmed by the vanishing
+    singular values (module docstring)."""
+
+    kind = "BP"
+    starts_before = False
+
+    def crossed(self, before: Point | None, previous: Point, new: Point) -> bool:
+        return previous.bp_test * new.bp_test < 0
+
+    def locate(self, segment: Segment, before: Point | None, previous: Point, new: Point) -> Finding:
+        measure = lambda delta: segment.at(delta).bp_test  # noqa: E731
+        try:
+            rough = root_on(measure, 0.0, segment.length, BP_BRENT_RTOL * segment.length,
+                            fa=previous.bp_test, fb=new.bp_test)
+            delta, deltas, _ = stencil_root(measure, rough.x, BP_STENCIL_RTOL * segment.length,
+                                            0.0, segment.length)
+            point = segment.interpolated(deltas, delta)
+        except (LocationError, RuntimeError) as error:
+            return _bracketed(self.kind, previous, new, error)
+        bracket = (previous.parameter, new.parameter)
+        dimension = vanishing(point, [previous, new])
+        if dimension == 0:
+            ratio = point.sigma_min / max(previous.sigma_min, new.sigma_min)
+            message = (f"detected, not confirmed: the BP test changes sign between {previous.parameter:.10g} "
+                       f"and {new.parameter:.10g}, but sigma_min = {point.sigma_min:.3e} at the root "
+                       f"{point.parameter:.10g} is {ratio:.2e} of its value at the neighbours "
+                       f"(> {CONFIRM_RATIO:g}): a sign change without a singular point")
+            return Finding(None, SpecialPoint(self.kind, None, point.parameter, status=UNCONFIRMED,
+                                              bracket=bracket, test=point.bp_test, message=message))
+        point.kernel_dimension = dimension
+        return Finding(point, SpecialPoint(self.kind, None, point.parameter, kernel_dimension=dimension,
+                                           status=LOCATED, bracket=bracket, test=point.bp_test))
+
+
+class DoubleKernel:
+    """BP (kernel of dimension two or more): a V-shaped dip of sigma_min without a sign
+    change, located as its minimum over the two steps around it."""
+
+    kind = "BP"
+    starts_before = True
+
+    def crossed(self, before: Point | None, previous: Point, new: Point) -> bool:
+        if before is None:
+            return False
+        return (previous.sigma_min < before.sigma_min and previous.sigma_min < new.sigma_min
+                and previous.sigma_min <= DIP_DEPTH * max(before.sigma_min, new.sigma_min)
+                and previous.bp_test * new.bp_test > 0 and before.bp_test * previous.bp_test > 0)
+
+    def locate(self, segment: Segment, before: Point | None, previous: Point, new: Point) -> Finding:
+        try:
+            found = minimum_on(lambda delta: segment.at(delta).sigma_min, 0.0, segment.length,
+                               MINIMUM_SAMPLES, segment.xtol)
+            point = segment.at(found.x)
+        except (LocationError, RuntimeError) as error:
+            return _bracketed(self.kind, before, new, error)
+        point.ds = found.x
+        references = [before, previous, new]
+        dimension = vanishing(point, references)
+        if dimension == 0:
+            ratio = point.sigma_min / max(ref.sigma_min for ref in references)
+            message = (f"detected, not confirmed: sigma_min has a minimum {point.sigma_min:.3e} at "
+                       f"{point.parameter:.10g}, {ratio:.2e} of its value at the neighbours "
+                       f"(> {CONFIRM_RATIO:g}): not a singular point")
+            return Finding(None, SpecialPoint(self.kind, None, point.parameter, status=UNCONFIRMED,
+                                              bracket=(before.parameter, new.parameter), test=point.sigma_min,
+                                              message=message))
+        point.kernel_dimension = dimension
+        return Finding(point, SpecialPoint(self.kind, None, point.parameter, kernel_dimension=dimension,
+                                           status=LOCATED, bracket=(before.parameter, new.parameter),
+                                           test=point.sigma_min))
+
+
+@dataclass(frozen=True)
+class UserEvent:
+    """UZ: the user measure ``name`` changes sign (its values are computed at every point)."""
+
+    name: str
+    kind = "UZ"
+    starts_before = False
+
+    def crossed(self, before: Point | None, previous: Point, new: Point) -> bool:
+        return previous.events[self.name] * new.events[self.name] < 0
+
+    def locate(self, segment: Segment, before: Point | None, previous: Point, new: Point) -> Finding:
+        return _root(self.kind, segment, previous, new, lambda pt: pt.events[self.name], event=self.name)
+
+
+@dataclass(frozen=True)
+class Bound:
+    """EP: the parameter reaches ``value`` (a bound, or the edge of the problem's domain)."""
+
+    value: float
+    kind = "EP"
+    starts_before = False
+
+    def crossed(self, before: Point | None, previous: Point, new: Point) -> bool:
+        return (previous.parameter - self.value) * (new.parameter - self.value) <= 0
+
+    def locate(self, segment: Segment, before: Point | None, previous: Point, new: Point) -> Finding:
+        return _root(self.kind, segment, previous, new, lambda pt: pt.parameter - self.value)
+
+
+def user_events(events: dict[str, Callable[[Solution], float]]) -> list[UserEvent]:
+    """One detector per user measure."""
+    return [UserEvent(name) for name in events]
+

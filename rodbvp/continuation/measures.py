@@ -1,0 +1,85 @@
+"""The columns of a branch table: one row per point.
+
+A row holds the point's place (branch, point, label, type, status, step, ds), the
+continuation parameter, the loads of the solution (s3, f, j, nu, energy, L), every parameter,
+the amplitude, the layout's own measures (:func:`layout_measures`), the test functions and the
+user events.
+
+The **amplitude** is the largest change of the material curvatures (kappa_1, kappa_2, kappa_3)
+along the rod: from the problem's trivial solution at the same parameters where the problem
+knows one (helix, straight rod, ring: 0 on the trivial branch, growing on a bifurcated one,
+continuous at the branch point), otherwise from the first point of the root branch (a
+switched branch keeps its parent's reference, so its amplitude starts at the BP's).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+
+import numpy as np
+
+from rodbvp.bvp.problem import T_END, T_START, BoundaryValueProblem
+from rodbvp.bvp.solve import Solution
+from rodbvp.equations.layout import StateLayout
+
+#: Points of the grid on which amplitude measures compare shapes.
+AMPLITUDE_POINTS = 201
+
+
+def material_curvatures(solution: Solution, t: np.ndarray) -> np.ndarray:
+    """(kappa_1, kappa_2, kappa_3) in the material frame at t, whatever the layout (3, m)."""
+    material, states = solution.problem.equations.layout.material_states(solution(t))
+    return material.core(states)[:3]
+
+
+def amplitude(solution: Solution, problem: BoundaryValueProblem, reference: np.ndarray | None) -> float:
+    """The amplitude of :mod:`this module's <rodbvp.continuation.measures>` docstring."""
+    t = np.linspace(T_START, T_END, AMPLITUDE_POINTS)
+    core = material_curvatures(solution, t)
+    if problem.trivial is not None:
+        trivial = problem.trivial(solution.parameters)
+        layout = problem.equations.layout
+        material, states = layout.material_states(trivial.states(t))
+        reference = material.core(states)[:3]
+    if reference is None:
+        return 0.0
+    return float(np.abs(core - reference).max())
+
+
+def layout_measures(layout: StateLayout) -> dict[str, Callable[[Solution], float]]:
+    """The layout's own columns: the second end's position (frame), the end rotation and end
+    position (planar), the range of the cylindrical radius (cylindrical)."""
+    def end_value(name: str, t: float) -> Callable[[Solution], float]:
+        row = layout.row(name)
+        return lambda sol: float(sol(np.array([t]))[row, 0])
+
+    measures: dict[str, Callable[[Solution], float]] = {}
+    if layout.frame:
+        measures.update({f"end_{name}": end_value(name, T_END) for name in ("X", "Y", "Z")})
+    if layout.planar:
+        measures.update({"end_rotation": end_value("psi", T_START), "end_x": end_value("x", T_END),
+                         "end_z": end_value("z", T_END)})
+    if layout.cylindrical:
+        def rho_range(sol: Solution) -> float:
+            t = np.linspace(T_START, T_END, AMPLITUDE_POINTS)
+            rho = sol.problem.equations.cylindrical_radius(sol(t), sol.nu)
+            return float(rho.max() - rho.min())
+        measures["rho_range"] = rho_range
+    return measures
+
+
+def table_row(branch, point, step: int, index: int, problem: BoundaryValueProblem) -> dict:
+    """The row of ``point``, the ``index``-th of ``branch`` (module docstring)."""
+    sol = point.solution
+    if branch.reference is None and problem.trivial is None:
+        branch.reference = material_curvatures(sol, np.linspace(T_START, T_END, AMPLITUDE_POINTS))
+    bracket = next(((sp.bracket[0], sp.bracket[1]) for sp in branch.special
+                    if sp.index == index), ("", ""))
+    return {"branch": branch.id, "point": index, "label": point.label or "", "type": point.type,
+            "status": "located" if point.type else "", "step": step, "ds": point.ds,
+            "parameter": branch.parameter, "value": point.parameter, **sol.loads(), **sol.parameters,
+            "amplitude": amplitude(sol, problem, branch.reference),
+            **{name: fn(sol) for name, fn in layout_measures(problem.equations.layout).items()},
+            "bp_test": point.bp_test, "sigma_min": point.sigma_min, "lp_test": point.lp_test,
+            "kernel_dimension": point.kernel_dimension, **point.events,
+            "bracket_low": bracket[0], "bracket_high": bracket[1]}

@@ -1,0 +1,99 @@
+"""Step control, stop conditions and detection switches of a continuation, checked once.
+
+:class:`ContinuationSettings` is frozen and validated when it is built (in the spirit of
+BifurcationKit's ``ContinuationPar``): a bad value raises :class:`SettingsError` naming the
+field and what is allowed.  A switched branch gets ``dataclasses.replace(settings, ...)``.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Mapping, Sequence
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from rodbvp.bvp.solve import DEFAULT_MAX_NODES, Solution
+
+#: Variational steps per point along a branch (see ContinuationSettings.variational_steps).
+CONTINUATION_VARIATIONAL_STEPS = 1500
+
+
+class SettingsError(ValueError):
+    """Continuation settings that cannot work; the message names the field."""
+
+
+def _finite_positive(name: str, value: float) -> None:
+    if not isinstance(value, (int, float)) or isinstance(value, bool) or not np.isfinite(value) or value <= 0:
+        raise SettingsError(f"{name} must be a positive finite number, got {value!r}")
+
+
+@dataclass(frozen=True)
+class ContinuationSettings:
+    """Step control, stop conditions, detection switches (defaults suit unit-size rods).
+
+    Step sizes are arclengths in the scaled coordinates of the branch (each coordinate of
+    u = (y(-1/2), p) divided by its size on the first point, at least 1).
+    """
+
+    ds: float = 0.05
+    ds_min: float = 1e-5
+    ds_max: float = 0.5
+    max_steps: int = 100
+    bounds: tuple[float, float] = (-np.inf, np.inf)
+    #: solve_bvp's tolerance along the branch (its relative collocation residual)
+    tol: float = 1e-8
+    #: tolerance of the correctors that locate special points (None: tol); tighter than
+    #: tol buys precision where it matters without paying for it at every step
+    locate_tol: float | None = None
+    max_nodes: int = DEFAULT_MAX_NODES
+    grow: float = 1.5
+    shrink: float = 0.5
+    #: corrector iterations (solve_bvp's niter) at or below which ds grows
+    easy_iterations: int = 2
+    #: largest angle (rad) between consecutive tangents, and between the secant of a step
+    #: and the tangent it started from: a larger turn is a jump to another branch (or a
+    #: branch too sharply curved for the step), and the step is retried shorter
+    max_turn: float = 0.3
+    detect_folds: bool = True
+    detect_branch_points: bool = True
+    detect_double_kernels: bool = True
+    #: reject steps that leave the problem's trivial branch (helix, straight rod, ring;
+    #: only problems that know theirs, ``BoundaryValueProblem.trivial``)
+    stay_on_trivial: bool = False
+    #: Runge-Kutta steps of the variational solution at every point (fewer than the
+    #: linearised-problem default: the tests only need its sign and smoothness, and the
+    #: located points keep ~1e-10 relative accuracy)
+    variational_steps: int = CONTINUATION_VARIATIONAL_STEPS
+    #: user events: name -> scalar measure of a solution; zeros are labelled UZ
+    events: Mapping[str, Callable[[Solution], float]] = field(default_factory=dict)
+    #: user stop predicates: a point for which one returns True ends the branch (EP)
+    stop_when: Sequence[Callable[[Solution], bool]] = ()
+
+    def __post_init__(self) -> None:
+        for name in ("ds", "ds_min", "ds_max", "tol"):
+            _finite_positive(name, getattr(self, name))
+        if self.locate_tol is not None:
+            _finite_positive("locate_tol", self.locate_tol)
+        if not self.ds_min <= self.ds <= self.ds_max:
+            raise SettingsError(f"step sizes must satisfy ds_min <= ds <= ds_max, got ds_min = {self.ds_min}, "
+                                f"ds = {self.ds}, ds_max = {self.ds_max}")
+        for name in ("max_steps", "max_nodes", "easy_iterations", "variational_steps"):
+            value = getattr(self, name)
+            if not isinstance(value, int) or isinstance(value, bool) or value < (0 if name == "easy_iterations" else 1):
+                raise SettingsError(f"{name} must be a whole number >= {0 if name == 'easy_iterations' else 1}, "
+                                    f"got {value!r}")
+        if not 0.0 < self.shrink < 1.0 < self.grow:
+            raise SettingsError(f"the step factors must satisfy 0 < shrink < 1 < grow, got shrink = {self.shrink}, "
+                                f"grow = {self.grow}")
+        if not 0.0 < self.max_turn < np.pi / 2:
+            raise SettingsError(f"max_turn must lie in (0, pi/2) rad, got {self.max_turn}")
+        bounds = tuple(self.bounds)
+        if len(bounds) != 2 or not all(isinstance(b, (int, float)) and not np.isnan(b) for b in bounds) \
+                or not bounds[0] < bounds[1]:
+            raise SettingsError(f"bounds must be (lower, upper) with lower < upper, got {self.bounds!r}")
+        object.__setattr__(self, "bounds", (float(bounds[0]), float(bounds[1])))
+
+    @property
+    def location_tol(self) -> float:
+        """The tolerance of the correctors that locate special points."""
+        return self.tol if self.locate_tol is None else self.locate_tol

@@ -1,0 +1,116 @@
+"""One pseudo-arclength step: predict, correct, and check that the corrector stayed on the
+branch (Keller's method with the endpoint arclength condition of
+:mod:`rodbvp.continuation.arclength`).
+
+The predictor is the tangent step u + ds W^-1 t, its states y(t) + ds X(t) W^-1 t from the
+variational solution X recorded at the point.  The corrector is solve_bvp with the arclength
+condition (W t).(W (u - u_ref)) = ds.  A corrector that converges may still have left the
+branch: near a branch point another branch passes close by, and a long step can land on it.
+:func:`step_offset` measures how far a corrected point lies from the tangent line it was
+predicted on, in the branch's scaled coordinates; on a smooth branch that offset is the
+branch's curvature times ds^2 / 2, so the secant turns from the tangent by about half the
+tangent's own turn, and an offset above ds tan(max_turn) is a jump.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from rodbvp.bvp.problem import T_END, T_START, BoundaryValueProblem
+from rodbvp.bvp.solve import CHECK_POINTS, Solution, solve
+from rodbvp.continuation.arclength import ArclengthProblem
+from rodbvp.continuation.points import BranchScales, Point
+
+#: A corrector may grow the mesh by at most this factor before the step is rejected: one
+#: that needs many more nodes than its predictor has gone astray (the step was too long).
+MESH_GROWTH_LIMIT = 2
+#: Growth of the collocation residual when the mesh is halved (third order), and the
+#: fraction of the tolerance the coarsened residual may reach.
+COARSENING_GAIN = 8.0
+COARSENING_SAFETY = 0.5
+
+
+def coarsened_mesh(solution: Solution, tol: float, base_nodes: int) -> np.ndarray:
+    """The solution's mesh with nodes removed where the residual leaves room.
+
+    solve_bvp only ever adds nodes; after a hard stretch of branch the mesh would stay
+    dense for the rest of it.  Merging two neighbouring intervals doubles the local
+    step, which multiplies their collocation residual by about 2^3; the node between
+    two intervals is dropped when both their residuals stay below COARSENING_SAFETY
+    x tol after that growth.  Every other node at most is dropped, so the mesh at most
+    halves per step, and never below ``base_nodes``.
+    """
+    t = solution.t
+    residuals = solution.interval_residuals
+    if residuals is None or t.size <= base_nodes:
+        return t
+    room = residuals * COARSENING_GAIN < COARSENING_SAFETY * tol
+    keep = np.ones(t.size, dtype=bool)
+    mergeable = np.flatnonzero(room[:-1] & room[1:]) + 1  # interior nodes between two roomy intervals
+    # in each run of consecutive candidates drop every other node, from the run's first
+    run_start = np.maximum.accumulate(np.where(np.diff(mergeable, prepend=-2) != 1, mergeable, 0))
+    mergeable = mergeable[(mergeable - run_start) % 2 == 0]
+    keep[mergeable[:t.size - base_nodes]] = False
+    return t[keep]
+
+
+def predict(point: Point, direction: np.ndarray, ds: float, scales: BranchScales,
+            mesh: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """(t, y, p) of u + ds W^-1 direction on ``mesh``, the states predicted by the
+    variational solution recorded at ``point``."""
+    sol = point.solution
+    step = direction / scales.weights
+    y = sol(mesh) + ds * point.linearization.perturbation(step, mesh)
+    p = sol.p + ds * step[sol.y.shape[0]:]
+    return mesh, y, p
+
+
+def correct(extended: BoundaryValueProblem, origin: Point, direction: np.ndarray, ds: float,
+            scales: BranchScales, tol: float, max_nodes: int,
+            guess: tuple[np.ndarray, np.ndarray, np.ndarray] | None = None,
+            newton_tol: float | None = None) -> Solution:
+    """The corrector from ``origin`` along the unit scaled ``direction`` at arclength ``ds``.
+
+    Without a ``guess`` the tangent predictor on the origin's mesh, coarsened where the
+    residual leaves room, which may grow by MESH_GROWTH_LIMIT; with one (t, y, p) the
+    collocation equations are solved on its mesh as it is (the fixed-mesh correctors of
+    special-point location), with Newton stopped at ``newton_tol``.
+    """
+    fixed = guess is not None
+    if guess is None:
+        guess = predict(origin, direction, ds, scales, coarsened_mesh(origin.solution, tol, scales.base_nodes))
+    problem = ArclengthProblem(extended, origin.u, scales.weights * direction, ds)
+    nodes = min(max_nodes, MESH_GROWTH_LIMIT * guess[0].size)
+    solution = solve(problem, guess, tol=tol, max_nodes=nodes, fixed_mesh=fixed, newton_tol=newton_tol)
+    solution.problem = extended
+    return solution
+
+
+def step_offset(origin: Point, new: Point, direction: np.ndarray, ds: float,
+                scales: BranchScales) -> float:
+    """How far ``new`` lies from the line u_origin + s W^-1 direction, relative to ``ds``:
+    the larger of the offset of u = (y(-1/2), p) and that of the states along the rod
+    (max over a grid, so that a jump with the same end values is seen too)."""
+    n = origin.solution.y.shape[0]
+    secant = scales.scaled(new.u - origin.u)
+    offset_u = np.linalg.norm(secant - (secant @ direction) * direction)
+    t = np.linspace(T_START, T_END, CHECK_POINTS // 10)
+    along = float(secant @ direction)
+    predicted = origin.solution(t) + along * origin.linearization.perturbation(direction / scales.weights, t)
+    weights = scales.weights[:n, None]
+    offset_y = np.abs(weights * (new.solution(t) - predicted)).max()
+    return float(max(offset_u, offset_y) / ds)
+
+
+def trivial_offset(solution: Solution, scales: BranchScales) -> float:
+    """Distance of ``solution`` from the problem's trivial solution at its parameters, in the
+    branch's scaled coordinates (max over the states along the rod and the unknowns)."""
+    problem = solution.problem
+    trivial = problem.trivial(solution.parameters)
+    t = np.linspace(T_START, T_END, CHECK_POINTS // 10)
+    n = solution.y.shape[0]
+    offset = np.abs(scales.weights[:n, None] * (solution(t) - trivial.states(t))).max()
+    for i, name in enumerate(problem.unknowns):
+        if name in trivial.unknowns:
+            offset = max(offset, scales.weights[n + i] * abs(solution.p[i] - trivial.unknowns[name]))
+    return float(offset)
