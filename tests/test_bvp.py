@@ -88,7 +88,7 @@ def test_planar_layout_refuses_non_planar_energy():
         RodEquations(anisotropic_kirchhoff(c3=0.2), StateLayout(planar=True))
 
 
-def _all_kinds_problem(twist_free: bool = False, frame_rate: float = 0.0):
+def _all_kinds_problem(twist_free: bool = False, frame_rate: float = 0.0, helical_rate: float = 0.0):
     """A problem touching every condition kind, constant, parameter and linear targets
     (counts need not be physical here); a twist-free layout needs a rotationally symmetric
     energy and carries theta."""
@@ -96,10 +96,12 @@ def _all_kinds_problem(twist_free: bool = False, frame_rate: float = 0.0):
         energy = isotropic_kirchhoff(chi3=0.8, c3=0.2)
     else:
         energy = anisotropic_kirchhoff(chi2=1.3, chi3=0.8, chi13=0.1)
-    layout = StateLayout(cylindrical=True, frame=True, twist_free=twist_free, frame_rate=frame_rate)
+    layout = StateLayout(cylindrical=True, frame=True, twist_free=twist_free, frame_rate=frame_rate,
+                         helical_rate=helical_rate)
     reference = (0.3, -0.5, 0.7, 0.4)
     conditions = (C.value("kappa1", "start", 0.1) + C.difference("phi", 0.3) + C.axial_twist("s3")
-                  + C.intrinsic_torque(0, "end", 0.2) + C.force_magnitude(C.Linear("s3", 0.7, -0.2), "end")
+                  + C.position("end", (0.0, 1.0, 2.0), axes=("y",))
+                  + C.force_magnitude(C.Linear("s3", 0.7, -0.2), "end")
                   + C.axial_torque("s3")
                   + C.radius("end", 1.0) + C.radial_rate("start") + C.quaternion_norm("end")
                   + C.orientation("end", (0.9, 0.1, 0.2, 0.3), components=(2,))
@@ -115,9 +117,11 @@ def _all_kinds_problem(twist_free: bool = False, frame_rate: float = 0.0):
                                 unknowns=("nu", "s3", "twist", "L"))
 
 
-@pytest.mark.parametrize("twist_free, frame_rate", [(False, 0.0), (True, 0.0), (True, 0.45)])
-def test_bc_jacobian_matches_finite_differences(twist_free, frame_rate, rng):
-    problem = _all_kinds_problem(twist_free, frame_rate)
+@pytest.mark.parametrize("twist_free, frame_rate, helical_rate",
+                         [(False, 0.0, 0.0), (True, 0.0, 0.0), (True, 0.45, 0.0), (True, 0.45, 0.7), (False, 0.0, 0.7)])
+def test_bc_jacobian_matches_finite_differences(twist_free, frame_rate, helical_rate, rng):
+    """Every condition kind, with L an unknown (a helical layout's end turn depends on it)."""
+    problem = _all_kinds_problem(twist_free, frame_rate, helical_rate)
     n = problem.equations.layout.n
     ya, yb = rng.normal(scale=0.7, size=n), rng.normal(scale=0.7, size=n)
     p = np.array([0.3, 0.4, 0.7, 2.0])

@@ -23,9 +23,11 @@ LAYOUTS = {
     "planar": StateLayout(planar=True),
     "twist_free": StateLayout(cylindrical=True, frame=True, twist_free=True),
     "rotating": StateLayout(cylindrical=True, frame=True, twist_free=True, frame_rate=0.37),
+    "helical": StateLayout(frame=True, helical_rate=0.61),
+    "helical_rotating": StateLayout(cylindrical=True, frame=True, twist_free=True, frame_rate=0.37, helical_rate=0.61),
 }
 #: Layouts that need a rotationally symmetric energy.
-REFERENCE_FRAME_LAYOUTS = {"twist_free", "rotating"}
+REFERENCE_FRAME_LAYOUTS = {"twist_free", "rotating", "helical_rotating"}
 #: Twist-free layouts need energies invariant under rotations of the cross section.
 ROTATIONALLY_SYMMETRIC = {name for name, m in MODELS.items() if m.rotationally_symmetric}
 FD_STEP = 1e-6
@@ -53,14 +55,16 @@ def test_helix_solves_the_compiled_equations(rng):
         assert worst <= 1e-12 * scale, (helix, worst / scale)
 
 
-@pytest.mark.parametrize("rotating", [False, True])
-def test_helix_in_the_twist_free_frame(rotating, rng):
+@pytest.mark.parametrize("rotating, helical", [(False, False), (True, False), (True, True)])
+def test_helix_in_the_twist_free_frame(rotating, helical, rng):
     """Exact helices in a twist-free layout (reference frame turning at 0, or at the helix's
-    own torsion): the equations hold (its rhs against the exact derivative by a fourth-order
-    difference) and the frame turned by theta is the material frame."""
+    own torsion; frame rows as they are, or turned back about the axis): the equations hold
+    (the rhs against the exact derivative by a fourth-order difference) and the frame turned
+    by theta (and about the axis) is the material frame."""
     for _ in range(10):
         helix = _random_helix(rng)
-        layout = StateLayout(frame=True, twist_free=True, frame_rate=helix.torsion if rotating else 0.0)
+        layout = StateLayout(frame=True, twist_free=True, frame_rate=helix.torsion if rotating else 0.0,
+                             helical_rate=np.sin(helix.alpha) / helix.radius if helical else 0.0)
         equations = RodEquations(helix.energy_model(), layout)
         s = np.linspace(-2.0, 2.0, 4001)
         h = s[1] - s[0]
@@ -70,8 +74,15 @@ def test_helix_in_the_twist_free_frame(rotating, rng):
         scale = max(helix.curvature, abs(helix.kappa3), abs(helix.q), 1 / helix.radius) ** 5
         assert np.abs(dy - f).max() <= 1e-7 * max(1.0, scale), helix
         theta = y[layout.row("theta")]
-        q = quaternion_product(y[layout.rows("q0", "q1", "q2", "q3")], quaternion_about_z(theta))
+        q = quaternion_product(quaternion_about_z(layout.helical_rate * s),
+                               quaternion_product(y[layout.rows("q0", "q1", "q2", "q3")], quaternion_about_z(theta)))
         np.testing.assert_allclose(q, helix.frame_quaternion(s), atol=1e-12)
+        material, states = layout.material_states(y, s)
+        np.testing.assert_allclose(states[material.rows("X", "Y", "Z")], helix.position(s), atol=1e-12)
+        if helical:
+            # every row a polynomial of degree <= 1: constant frame, position (rho0, 0, s cos a)
+            second = np.diff(y, 2, axis=1)
+            assert np.abs(second).max() <= 1e-11 * max(1.0, np.abs(y).max()), helix
         res = equations.residuals(y[:, 2:-2], dy, helix.tension)
         assert max(np.abs(r).max() for r in res.values()) <= 1e-7 * max(1.0, scale), helix
 
@@ -262,5 +273,5 @@ def test_twist_free_states_invert_material_states(rng):
     layout = StateLayout(cylindrical=True, frame=True, twist_free=True)
     y = rng.normal(size=(layout.n, 7))
     material, states = layout.material_states(y)
-    np.testing.assert_allclose(layout.twist_free_states(states, y[layout.row("theta")]), y, atol=1e-14)
+    np.testing.assert_allclose(layout.from_material(states, y[layout.row("theta")]), y, atol=1e-14)
     assert material == StateLayout(cylindrical=True, frame=True)

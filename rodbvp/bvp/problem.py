@@ -188,12 +188,27 @@ class BoundaryValueProblem:
         return jac_y, jac_p
 
     def evaluate_bc(self, ya: np.ndarray, yb: np.ndarray, full: np.ndarray):
-        """Residuals and (d/dya, d/dyb, d/dp_full) at the ends."""
+        """Residuals and (d/dya, d/dyb, d/dp_full) at the ends.
+
+        In a helical layout the end states hold the rod turned back about z by Omega s; they
+        are turned forward by +-Omega L / 2 first, so that every condition sees the rod in space
+        (the chain rule brings the Jacobians back, the turn's dependence on L included).
+        """
         ends = self.equations.states(np.column_stack([ya, yb]))
-        return evaluate_conditions(
+        rate = self.equations.layout.helical_rate
+        if rate != 0.0:
+            turns = [_turn_about_z(self.equations.layout, ends[:, k], rate * full[1] * t)
+                     for k, t in enumerate((T_START, T_END))]
+            ends = np.column_stack([turn[0] for turn in turns])
+        res, ja, jb, jp = evaluate_conditions(
             np.ascontiguousarray(ends[:, 0]), np.ascontiguousarray(ends[:, 1]),
             np.ascontiguousarray(full, dtype=np.float64), *self.equations.kernel_args, *self._table,
         )
+        if rate != 0.0:
+            (_, Ta, da), (_, Tb, db) = turns
+            jp[:, 1] += rate * (T_START * ja @ da + T_END * jb @ db)
+            ja, jb = ja @ Ta, jb @ Tb
+        return res, ja, jb, jp
 
     def bc(self, ya: np.ndarray, yb: np.ndarray, p: np.ndarray) -> np.ndarray:
         return self.evaluate_bc(ya, yb, self.full_parameters(p))[0]
@@ -210,3 +225,23 @@ class BoundaryValueProblem:
                  "  conditions: " + ", ".join(c.label for c in self.conditions)]
         lines += [f"  gauge: {g}" for g in self.gauges]
         return "\n".join(lines)
+
+
+def _turn_about_z(layout, y: np.ndarray, angle: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """End state y with its quaternion and position turned about z by ``angle``: (the turned
+    state, its Jacobian with respect to y, its derivative with respect to the angle)."""
+    quat, pos = layout.rows("q0", "q1", "q2", "q3"), layout.rows("X", "Y", "Z")
+    c, s = np.cos(0.5 * angle), np.sin(0.5 * angle)
+    # q_z(angle) (x) q as a matrix acting on q, and its derivative in the angle
+    left = np.array([[c, 0, 0, -s], [0, c, -s, 0], [0, s, c, 0], [s, 0, 0, c]])
+    dleft = 0.5 * np.array([[-s, 0, 0, -c], [0, -s, -c, 0], [0, c, -s, 0], [c, 0, 0, -s]])
+    C, S = np.cos(angle), np.sin(angle)
+    rot = np.array([[C, -S, 0.0], [S, C, 0.0], [0.0, 0.0, 1.0]])
+    drot = np.array([[-S, -C, 0.0], [C, -S, 0.0], [0.0, 0.0, 0.0]])
+    T = np.eye(y.size)
+    T[np.ix_(quat, quat)] = left
+    T[np.ix_(pos, pos)] = rot
+    derivative = np.zeros(y.size)
+    derivative[quat] = dleft @ y[quat]
+    derivative[pos] = drot @ y[pos]
+    return T @ y, T, derivative

@@ -28,7 +28,7 @@ AMPLITUDE_POINTS = 201
 
 def material_curvatures(solution: Solution, t: np.ndarray) -> np.ndarray:
     """(kappa_1, kappa_2, kappa_3) in the material frame at t, whatever the layout (3, m)."""
-    material, states = solution.problem.equations.layout.material_states(solution(t))
+    material, states = solution.problem.equations.layout.material_states(solution(t), solution.length * t)
     return material.core(states)[:3]
 
 
@@ -39,7 +39,7 @@ def amplitude(solution: Solution, problem: BoundaryValueProblem, reference: np.n
     if problem.trivial is not None:
         trivial = problem.trivial(solution.parameters)
         layout = problem.equations.layout
-        material, states = layout.material_states(trivial.states(t))
+        material, states = layout.material_states(trivial.states(t), solution.length * t)
         reference = material.core(states)[:3]
     if reference is None:
         return 0.0
@@ -50,8 +50,10 @@ def layout_measures(layout: StateLayout) -> dict[str, Callable[[Solution], float
     """The layout's own columns: the second end's position (frame), the end rotation and end
     position (planar), the range of the cylindrical radius (cylindrical)."""
     def end_value(name: str, t: float) -> Callable[[Solution], float]:
-        row = layout.row(name)
-        return lambda sol: float(sol(np.array([t]))[row, 0])
+        """The state ``name`` at t, in space (a helical layout's rows are turned forward)."""
+        row = layout.material.row(name)
+        ends = np.array([t])
+        return lambda sol: float(layout.material_states(sol(ends), sol.length * ends)[1][row, 0])
 
     measures: dict[str, Callable[[Solution], float]] = {}
     if layout.frame:

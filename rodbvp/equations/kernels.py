@@ -210,6 +210,19 @@ def _frame_jac(q, kappa, dq, dkappa):
 
 
 @njit(cache=True, error_model="numpy", inline="always")
+def _helical_terms(q, y, frame_row, col, rate, out):
+    """Add the terms of a helical layout (rows turned back about z at the rate Omega):
+    -(Omega/2) z (x) q to q' and -Omega z x Y to Y', with z (x) (w, x, y, z) = (-z, -y, x, w)."""
+    half = 0.5 * rate
+    out[0] += half * q[3]
+    out[1] += half * q[2]
+    out[2] -= half * q[1]
+    out[3] -= half * q[0]
+    out[4] += rate * y[frame_row + 5, col]
+    out[5] -= rate * y[frame_row + 4, col]
+
+
+@njit(cache=True, error_model="numpy", inline="always")
 def _twist_free_terms(core, omega, f, J, want_jac):
     """Add the frame-rotation terms of a twist-free layout whose reference frame turns at the
     rate omega: +theta' J u to u' (rows 0, 1) and +theta' J Pi to Pi' (rows 3, 4), with
@@ -238,11 +251,12 @@ def _gather_core(y, col, codes, core):
 
 
 @njit(cache=True, error_model="numpy")
-def evaluate_system(y, nu, length, frame_rate, codes, exps, coefs, ccoef, quad, want_jac):
+def evaluate_system(y, nu, length, frame_rate, helical_rate, codes, exps, coefs, ccoef, quad, want_jac):
     """dy/dt (n, m), and with want_jac df/dy (n, n, m) and df/d(nu, L) (n, 2, m).
 
     ``codes`` is :attr:`rodbvp.equations.layout.StateLayout.codes`; ``frame_rate`` the
-    turning rate omega of a twist-free layout's reference frame (ignored otherwise).
+    turning rate omega of a twist-free layout's reference frame (ignored otherwise),
+    ``helical_rate`` the rate Omega at which a frame layout's rows are turned back about z.
     """
     n, m = y.shape
     dydt = np.zeros((n, m))
@@ -302,6 +316,8 @@ def evaluate_system(y, nu, length, frame_rate, codes, exps, coefs, ccoef, quad, 
             kappa[0], kappa[1] = core[0], core[1]
             kappa[2] = frame_rate if twist_free else core[2]
             _frame(q, kappa, fr)
+            if helical_rate != 0.0:
+                _helical_terms(q, y, frame_row, col, helical_rate, fr)
             for i in range(7):
                 dydt[frame_row + i, col] = length * fr[i]
                 if want_jac:
@@ -315,6 +331,14 @@ def evaluate_system(y, nu, length, frame_rate, codes, exps, coefs, ccoef, quad, 
                         c = codes[jj]
                         if c >= 0:
                             jac_y[frame_row + i, c, col] = length * dfr_k[i, jj]
+                if helical_rate != 0.0:
+                    half = 0.5 * length * helical_rate
+                    jac_y[frame_row + 0, frame_row + 3, col] += half
+                    jac_y[frame_row + 1, frame_row + 2, col] += half
+                    jac_y[frame_row + 2, frame_row + 1, col] -= half
+                    jac_y[frame_row + 3, frame_row + 0, col] -= half
+                    jac_y[frame_row + 4, frame_row + 5, col] += length * helical_rate
+                    jac_y[frame_row + 5, frame_row + 4, col] -= length * helical_rate
         if plane_row >= 0:
             psi = y[plane_row, col]
             dydt[plane_row, col] = length * core[1]

@@ -37,6 +37,19 @@ sin theta/2).  Two rates matter (SPEC section 4):
   whatever its twist, has constant u = (0, kappa0) and Pi = (kappa0 q, 0) (q = kappa_3 -
   tau0), so the trivial branch of the helix problems keeps a tiny mesh and the collocation
   error cannot act as an imperfection of its bifurcations.
+
+``helical_rate`` = Omega (frame layouts) does the same for the frame and position rows: they
+hold the rod turned back about the fixed z axis by Omega s, q~ = q_z(-Omega s) (x) q and
+Y~ = R_z(-Omega s) Y, which obey
+
+    q~' = q~ (x) (0, w) / 2 - (Omega / 2) z (x) q~,    Y~' = e3(q~) - Omega z x Y~
+
+(w the frame's angular velocity).  A helix of radius rho0 and tilt alpha about z turns about
+its axis at Omega = sin(alpha) / rho0: its Frenet frame q~ is constant and Y~ = (rho0, 0,
+s cos alpha) is linear, so with omega = tau0 every row of a helix is a polynomial of degree
+<= 2 in s -- collocation represents it exactly, on any mesh.  The end conditions see the rod
+as it is: :meth:`rodbvp.bvp.problem.BoundaryValueProblem.evaluate_bc` turns the end states
+forward by Omega s = +-Omega L / 2 before evaluating them.
 """
 
 from __future__ import annotations
@@ -70,8 +83,16 @@ class StateLayout:
     #: omega, the rate at which a twist-free layout's reference frame turns about the tangent
     #: (0: the twist-free frame; tau0: the Frenet frame of a helix of torsion tau0)
     frame_rate: float = 0.0
+    #: Omega, the rate at which a frame layout's quaternion and position rows are turned back
+    #: about the fixed z axis (0: as they are; sin(alpha)/rho0: a helix about z is constant)
+    helical_rate: float = 0.0
 
     def __post_init__(self) -> None:
+        if self.helical_rate != 0.0 and not self.frame:
+            raise LayoutError("helical_rate turns the frame and position rows about the z axis: set "
+                              "frame=True or drop helical_rate")
+        if not np.isfinite(self.helical_rate):
+            raise LayoutError(f"helical_rate must be finite, got {self.helical_rate}")
         if self.frame_rate != 0.0 and not self.twist_free:
             raise LayoutError("frame_rate is the turning rate of a twist-free layout's reference "
                               "frame: set twist_free=True or drop frame_rate")
@@ -138,29 +159,53 @@ class StateLayout:
 
     @property
     def material(self) -> StateLayout:
-        """The material-frame layout with the same reconstruction blocks."""
-        return replace(self, twist_free=False, frame_rate=0.0)
+        """The material-frame layout with the same reconstruction blocks (the rod as it is)."""
+        return replace(self, twist_free=False, frame_rate=0.0, helical_rate=0.0)
 
-    def material_states(self, y: np.ndarray) -> tuple[StateLayout, np.ndarray]:
-        """The states y (n, m) of this layout in the material frame: (its material-frame
-        layout, states).  A twist-free layout's bending rows are turned back by theta, its
-        quaternion turned by theta about e3, and theta dropped; other layouts are returned
-        as they are."""
-        if not self.twist_free:
-            return self, np.asarray(y)
+    def material_states(self, y: np.ndarray, s: np.ndarray | None = None) -> tuple[StateLayout, np.ndarray]:
+        """The states y (n, m) of this layout in the material frame and in space: (its
+        material-frame layout, states).  A twist-free layout's bending rows are turned back by
+        theta, its quaternion turned by theta about e3, and theta dropped; a helical layout's
+        quaternion and position are turned forward about z by Omega s (``s`` the arclengths of
+        the columns, needed then); other layouts are returned as they are."""
         y = np.asarray(y, dtype=float)
+        if self.helical_rate != 0.0:
+            if s is None:
+                raise LayoutError("the states of a helical layout need their arclengths s to be put in space")
+            y = _about_z(y, self, self.helical_rate * np.asarray(s, dtype=float))
+        if not self.twist_free:
+            return self.material, y
         return self.material, _turned(y, self, self.material, -y[self.row("theta")])
 
-    def twist_free_states(self, y: np.ndarray, theta: np.ndarray) -> np.ndarray:
-        """The inverse of :meth:`material_states` for this twist-free layout: states y of
-        its material-frame layout, with the accumulated twist theta, in this layout."""
-        if not self.twist_free:
-            raise LayoutError("twist_free_states needs a twist-free layout")
+    def from_material(self, y: np.ndarray, theta: np.ndarray | None = None,
+                      s: np.ndarray | None = None) -> np.ndarray:
+        """The inverse of :meth:`material_states`: states y of this layout's material-frame
+        layout (the rod in space) in this layout, with the twist angle theta of the material
+        frame from the reference frame (twist-free layouts) and the arclengths s (helical)."""
         y = np.asarray(y, dtype=float)
-        theta = np.broadcast_to(np.asarray(theta, dtype=float), y.shape[1:])
-        out = _turned(y, self.material, self, theta)
-        out[self.row("theta")] = theta
+        if self.twist_free:
+            if theta is None:
+                raise LayoutError("a twist-free layout needs the angle theta of the material frame")
+            theta = np.broadcast_to(np.asarray(theta, dtype=float), y.shape[1:])
+            out = _turned(y, self.material, self, theta)
+            out[self.row("theta")] = theta
+        else:
+            out = y.copy()
+        if self.helical_rate != 0.0:
+            if s is None:
+                raise LayoutError("a helical layout needs the arclengths s of the states")
+            out = _about_z(out, self, -self.helical_rate * np.asarray(s, dtype=float))
         return out
+
+
+def _about_z(y: np.ndarray, layout: StateLayout, angle: np.ndarray) -> np.ndarray:
+    """States y with the quaternion and position rows turned about the fixed z axis by angle."""
+    out = np.array(y, dtype=float)
+    quat, pos = layout.rows("q0", "q1", "q2", "q3"), layout.rows("X", "Y", "Z")
+    out[quat] = quaternion_product(quaternion_about_z(angle), y[quat])
+    c, s = np.cos(angle), np.sin(angle)
+    out[pos[0]], out[pos[1]] = c * y[pos[0]] - s * y[pos[1]], s * y[pos[0]] + c * y[pos[1]]
+    return out
 
 
 def _turned(y: np.ndarray, source: StateLayout, target: StateLayout, angle: np.ndarray) -> np.ndarray:

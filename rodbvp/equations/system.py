@@ -85,12 +85,12 @@ class RodEquations:
     def rhs(self, y: np.ndarray, nu: float, length: float = 1.0) -> np.ndarray:
         """dy/dt at states y of shape (n, m)."""
         return kernels.evaluate_system(self.states(y), float(nu), float(length), self.layout.frame_rate,
-                                       *self.kernel_args, False)[0]
+                                       self.layout.helical_rate, *self.kernel_args, False)[0]
 
     def rhs_and_jacobian(self, y: np.ndarray, nu: float, length: float = 1.0):
         """(dy/dt, df/dy (n, n, m), df/d(nu, L) (n, 2, m)) in one compiled pass."""
         return kernels.evaluate_system(self.states(y), float(nu), float(length), self.layout.frame_rate,
-                                       *self.kernel_args, True)
+                                       self.layout.helical_rate, *self.kernel_args, True)
 
     def jacobian(self, y: np.ndarray, nu: float, length: float = 1.0):
         """(df/dy (n, n, m), df/d(nu, L) (n, 2, m))."""

@@ -199,9 +199,7 @@ class Helix:
                 values[f"q{i}"] = quat[i]
             values["X"], values["Y"], values["Z"] = self.position(s)
         y = np.array([values[name] for name in layout.material.names])
-        if not layout.twist_free:
-            return y
-        return layout.twist_free_states(y, self.reference_angle(s, layout.frame_rate))
+        return layout.from_material(y, self.reference_angle(s, layout.frame_rate), s)
 
     def reference_angle(self, s: np.ndarray, frame_rate: float = 0.0) -> np.ndarray:
         """theta = (kappa_3 - omega)(s - s0): the material frame's turn about the tangent from

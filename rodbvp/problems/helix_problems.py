@@ -5,9 +5,12 @@ instabilities (SPEC section 3).
 Every problem here is written in the helix's Frenet frame: a twist-free layout whose reference
 frame turns about the tangent at the helix's torsion tau0 (``StateLayout(twist_free=True,
 frame_rate=tau0)``).  There every helix of the geometry (alpha, rho0), whatever its twist,
-has constant bending rows u = (0, kappa0), Pi = (kappa0 q, 0), so collocation represents the
-trivial branch exactly with a few nodes and the discretisation error cannot act as an
-imperfection of its bifurcations.  The helix is phased so that the material frame is the
+has constant bending rows u = (0, kappa0), Pi = (kappa0 q, 0); the frame problems' quaternion
+and position rows are moreover turned back about the helix axis at its rate sin(alpha)/rho0
+(``helical_rate``), where the helix's frame is constant and its position linear.  Collocation
+then represents the trivial branch exactly with a few nodes, and the discretisation error
+cannot act as an imperfection of its bifurcations (it did: with the frame rows as they are,
+the transcritical branch points of the clamped helix came out 1e-6 off at 600 nodes).  The helix is phased so that the material frame is the
 Frenet frame at s = -L/2 (theta(-L/2) = 0, one gauge of every problem).
 
 Force-axis (cylindrical) formulation, SPEC section 3 "How the families become boundary-value
@@ -66,10 +69,9 @@ FORCE_AXIS_KINDS = ("a", "b", "c")
 #: Default mesh of the force-axis problems: the helix is exact on any mesh (its rows are
 #: constant or linear in s), so the mesh only has to start the bifurcated branches.
 FORCE_AXIS_NODES = 41
-#: Default mesh of the frame problems: the reference quaternion and the position turn round
-#: the axis at the rate 1/ell <= 1/rho0; on L = 2 pi rho0, 101 nodes hold the exact helix
-#: within the solve checks at the default tolerance (41 leave an ODE residual of 3e-5).
-FRAME_NODES = 101
+#: Default mesh of the frame problems: as for the force-axis ones, the helix is exact on any
+#: mesh (helical rows); the mesh only has to start the bifurcated branches.
+FRAME_NODES = 41
 #: A force-axis problem's domain ends this far (relative to 1/rho0, the scale of s3) from
 #: s3 = tau0, where the force axis is undefined: |f0| >= FORCE_AXIS_MARGIN sin(alpha)/rho0^2
 #: there, and the cylindrical equations (which divide by |F| and by S^2 - J^2) stay well
@@ -92,7 +94,11 @@ def _phased(helix: Helix, length: float | None) -> tuple[float, Helix]:
 
 
 def _frenet_layout(helix: Helix, **blocks: bool) -> StateLayout:
-    return StateLayout(twist_free=True, frame_rate=helix.torsion, **blocks)
+    """The helix's Frenet frame (reference frame turning at tau0); with a frame block also the
+    helical rows (turned back about the axis at sin(alpha)/rho0): every row of every helix of
+    this geometry is then constant or linear in s."""
+    helical = np.sin(helix.alpha) / helix.radius if blocks.get("frame") else 0.0
+    return StateLayout(twist_free=True, frame_rate=helix.torsion, helical_rate=helical, **blocks)
 
 
 def _trivial(helix: Helix, layout: StateLayout, length: float, twist_of: callable):
@@ -197,7 +203,7 @@ def _frame_problem(helix: Helix, length: float | None, nodes: int, support: str)
     equations = RodEquations(helix.energy_model(), layout)
     t, s = helix_mesh(helix, length, nodes)
     y = helix.state(s, layout)
-    pos = y[layout.rows("X", "Y", "Z")]
+    pos = helix.position(s)  # the end conditions see the rod in space
     start_frame = helix.frame_quaternion(s[:1])[:, 0]
     end_reference = _untwisted_end_frame(helix, length)
     start = (C.position("start", tuple(pos[:, 0])) + C.quaternion_norm("start")

@@ -42,7 +42,7 @@ def straight_twisted_state(layout: StateLayout, kappa3: float, length: float, t:
     y[material.row("kappa3")] = kappa3
     y[material.rows("q0", "q1", "q2", "q3")] = quaternion_about_z(kappa3 * s)
     y[material.row("Z")] = s
-    return layout.twist_free_states(y, (kappa3 - layout.frame_rate) * s) if layout.twist_free else y
+    return layout.from_material(y, (kappa3 - layout.frame_rate) * s, s - length / 2)
 
 
 def greenhill(support: str, twist: float, chi3: float = 1.0, length: float = 1.0,
