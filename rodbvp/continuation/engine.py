@@ -121,15 +121,21 @@ class Continuation:
         return Solution(self.extended, solution.t, solution.y, np.append(solution.p, value),
                         diagnostics=solution.diagnostics)
 
-    def _limits(self) -> list[tuple[float, Stop, str]]:
-        """The parameter values where the branch ends: the bounds and the domain's edges."""
-        limits = [(bound, Stop.BOUND, f"{self.parameter} reached the bound {bound:g}")
-                  for bound in self.settings.bounds if np.isfinite(bound)]
+    def _limits(self) -> tuple[Bound, dict[float, tuple[Stop, str]]]:
+        """Where the branch ends: the bounds intersected with the problem's domain, and for
+        each edge the stop it means and why."""
+        lower, upper = self.settings.bounds
+        why = {lower: (Stop.BOUND, f"{self.parameter} reached the bound {lower:g}"),
+               upper: (Stop.BOUND, f"{self.parameter} reached the bound {upper:g}")}
         domain = self.problem.domain.get(self.parameter)
         if domain is not None:
-            limits += [(edge, Stop.DOMAIN, f"{self.parameter} = {edge:.6g}: {domain.reason}")
-                       for edge in (domain.lower, domain.upper) if np.isfinite(edge)]
-        return limits
+            if domain.lower > lower:
+                lower = domain.lower
+                why[lower] = (Stop.DOMAIN, f"{self.parameter} = {lower:.6g}: {domain.reason}")
+            if domain.upper < upper:
+                upper = domain.upper
+                why[upper] = (Stop.DOMAIN, f"{self.parameter} = {upper:.6g}: {domain.reason}")
+        return Bound(lower, upper), why
 
     # -- running a branch --------------------------------------------------------
     def run(self, start: Solution, direction: float = 1.0, initial_tangent: np.ndarray | None = None,
@@ -214,7 +220,7 @@ class Continuation:
         scales = branch.scales
         ds = current.ds or s.ds
         last_step = step + s.max_steps
-        limits = self._limits()
+        bound, stops = self._limits()
         bar = _progress(s.max_steps, f"branch {branch.id}") if self.progress else None
         try:
             while step < last_step:
@@ -236,10 +242,9 @@ class Continuation:
                     for finding in self._special_points(branch, before, current, new, ds):
                         self._record_finding(branch, finding, step)
                 # 5: stops
-                limit = next(((value, stop, why) for value, stop, why in limits
-                              if Bound(value).crossed(None, current, new)), None)
-                if limit is not None:
-                    self._stop_at(branch, limit, current, new, ds, step)
+                edge = bound.edge(current, new)
+                if edge is not None:
+                    self._stop_at(branch, bound, stops[edge], current, new, ds, step)
                     break
                 if any(stop(new.solution) for stop in s.stop_when):
                     self._record(branch, self._labelled(new, "EP"), step)
@@ -314,19 +319,19 @@ class Continuation:
         return sorted(findings, key=lambda f: float(reference @ branch.scales.scaled(
             (f.point.u if f.point is not None else new.u) - previous.u)))
 
-    def _stop_at(self, branch: Branch, limit: tuple[float, Stop, str], current: Point, new: Point, ds: float,
-                 step: int) -> None:
-        """End the branch at a bound or the domain's edge, located on the segment."""
-        value, stop, why = limit
+    def _stop_at(self, branch: Branch, bound: Bound, stop: tuple[Stop, str], current: Point, new: Point,
+                 ds: float, step: int) -> None:
+        """End the branch at a bound or the domain's edge, located on the segment (or, when
+        that fails, at the last point, with a warning: the run goes on)."""
         segment = Segment(self.extended, branch.scales, self.settings, current, new, ds)
-        finding = Bound(value).locate(segment, None, current, new)
+        finding = bound.locate(segment, None, current, new)
         if finding.point is not None:
             self._record(branch, self._labelled(finding.point, "EP"), step)
         else:
-            branch.warnings.append(f"the end at {self.parameter} = {value:g} was not located "
+            branch.warnings.append(f"the end at {self.parameter} = {bound.edge(current, new):g} was not located "
                                    f"({finding.special.message}); the branch ends at its last point")
             self._mark_endpoint(branch, step)
-        branch.stop, branch.stop_detail = stop, why
+        branch.stop, branch.stop_detail = stop
 
     def _end(self, branch: Branch, stop: Stop, detail: str, step: int) -> None:
         branch.stop, branch.stop_detail = stop, detail

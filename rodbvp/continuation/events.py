@@ -209,17 +209,27 @@ class UserEvent:
 
 @dataclass(frozen=True)
 class Bound:
-    """EP: the parameter reaches ``value`` (a bound, or the edge of the problem's domain)."""
+    """EP: the parameter leaves [lower, upper] (the bounds, or the problem's domain)."""
 
-    value: float
+    lower: float
+    upper: float
     kind = "EP"
     starts_before = False
 
+    def edge(self, previous: Point, new: Point) -> float | None:
+        """The edge the step from ``previous`` to ``new`` crossed, or None."""
+        if new.parameter > self.upper >= previous.parameter:
+            return self.upper
+        if new.parameter < self.lower <= previous.parameter:
+            return self.lower
+        return None
+
     def crossed(self, before: Point | None, previous: Point, new: Point) -> bool:
-        return (previous.parameter - self.value) * (new.parameter - self.value) <= 0
+        return self.edge(previous, new) is not None
 
     def locate(self, segment: Segment, before: Point | None, previous: Point, new: Point) -> Finding:
-        return _root(self.kind, segment, previous, new, lambda pt: pt.parameter - self.value)
+        value = self.edge(previous, new)
+        return _root(self.kind, segment, previous, new, lambda pt: pt.parameter - value)
 
 
 def user_events(events: dict[str, Callable[[Solution], float]]) -> list[UserEvent]:
