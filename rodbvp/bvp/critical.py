@@ -1,11 +1,14 @@
 """Critical parameter values where the linearised BVP becomes singular.
 
 For a family of solutions u(lambda) (e.g. the helix branch in the twist), the smallest
-singular value of the shooting matrix vanishes at branch points and folds.  A simple
-zero changes the sign of sign(det M) sigma_min and is found by Brent's root finder; a
-symmetry-induced double kernel (the isotropic straight rod, the ring) leaves the sign
-unchanged, and is found as the minimum of sigma_min (which is V-shaped there, so the
-minimum is located to the precision of the parameter, not its square root).
+singular value of the shooting matrix vanishes at branch points and folds.  A simple zero
+changes the sign of sign(det M) sigma_min and is found as a root; a symmetry-induced double
+kernel (the isotropic straight rod, the ring) leaves the sign unchanged, and is found as the
+minimum of sigma_min (which is V-shaped there, so the minimum is located to the precision of
+the parameter, not its square root).  Both go through the one locator of
+:mod:`rodbvp.bvp.locate`, and a located point is confirmed, and its kernel dimension counted,
+by the singular values that vanish against their values at the bracket's ends
+(:func:`~rodbvp.bvp.locate.vanishing`) -- a scale of the problem itself, not sigma_max.
 """
 
 from __future__ import annotations
@@ -14,20 +17,29 @@ from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.optimize import brentq, minimize_scalar
 
-from rodbvp.bvp.linearized import Linearization
+from rodbvp.bvp.linearized import DEFAULT_STEPS, Linearization, linearize
+from rodbvp.bvp.locate import CONFIRM_RATIO, DIP_DEPTH, LocationError, minimum_on, root_on, vanishing
+from rodbvp.bvp.problem import T_END, T_START, BoundaryValueProblem
+from rodbvp.bvp.solve import solution_from_states
 
 #: Relative tolerance in the parameter of the critical-point location.
 LOCATION_RTOL = 1e-12
-#: A located minimum of sigma_min counts as singular below this multiple of sigma_max.
-SINGULAR_RATIO = 1e-6
 #: Samples of sigma_min that bracket a minimum before Brent's minimiser refines it.
 BRACKET_SAMPLES = 9
+#: Mesh of the trivial solutions linearised by :func:`critical_points_along` (they are exact on
+#: any mesh in the layouts that fit their symmetry; the linearisation has its own fine grid).
+DEFAULT_MESH = 41
+
+
+class CriticalLocationError(ValueError):
+    """No critical point could be located in a bracket; the message says why and what to change."""
 
 
 @dataclass(frozen=True)
 class CriticalPoint:
+    """A located singular point of the linearised problem."""
+
     value: float
     smallest: float
     kernel_dimension: int
@@ -38,30 +50,124 @@ def locate_critical(linearization_at: Callable[[float], Linearization], lower: f
                     kernel_dimension: int | None = None) -> CriticalPoint:
     """Locate the singular point of ``linearization_at`` inside [lower, upper].
 
-    With a sign change of sign(det) sigma_min over the bracket a simple root is found;
-    otherwise the minimum of sigma_min (double kernels).  Raises ValueError when the
-    minimum found is not singular (no critical point in the bracket).
+    Parameters
+    ----------
+    linearization_at : callable
+        parameter -> :class:`~rodbvp.bvp.linearized.Linearization` of the family at it.
+    lower, upper : float
+        The bracket.
+    kernel_dimension : int, optional
+        1: a simple zero is expected (a sign change of sign(det M) sigma_min is required);
+        2 or more: a minimum of sigma_min; None: whichever the bracket shows.
+
+    Returns
+    -------
+    CriticalPoint
+
+    Raises
+    ------
+    CriticalLocationError
+        When the bracket holds no singular point (a simple zero requested on a bracket without
+        a sign change; a minimum of sigma_min that is not a zero), or when the linearisation
+        fails at a trial (e.g. a force-axis problem at s3 = tau0, where the force vanishes).
     """
-    lo, hi = linearization_at(lower), linearization_at(upper)
-    scale = max(abs(lower), abs(upper), 1.0)
-    if lo.signed_smallest * hi.signed_smallest < 0 and kernel_dimension in (None, 1):
-        value = brentq(lambda x: linearization_at(x).signed_smallest, lower, upper,
-                       xtol=LOCATION_RTOL * scale, rtol=4 * np.finfo(float).eps)
-        kind = "simple"
-    else:
-        grid = np.linspace(lower, upper, BRACKET_SAMPLES)
-        sigma = [linearization_at(x).smallest for x in grid]
-        best = int(np.clip(np.argmin(sigma), 1, BRACKET_SAMPLES - 2))
-        result = minimize_scalar(lambda x: linearization_at(x).smallest, method="brent",
-                                 bracket=(grid[best - 1], grid[best], grid[best + 1]),
-                                 tol=LOCATION_RTOL)
-        value = float(result.x)
-        kind = "double"
-    lin = linearization_at(value)
-    if lin.smallest > SINGULAR_RATIO * lin.singular_values[0]:
-        raise ValueError(
-            f"no singular point in [{lower}, {upper}]: smallest singular value {lin.smallest:.3e} "
-            f"at {value:.12g}; widen or move the bracket"
-        )
-    dimension = int(np.sum(lin.singular_values < SINGULAR_RATIO * lin.singular_values[0]))
-    return CriticalPoint(value, lin.smallest, dimension, kind)
+
+    def at(x: float) -> Linearization:
+        try:
+            lin = linearization_at(x)
+        except (np.linalg.LinAlgError, ValueError, FloatingPointError) as error:
+            raise CriticalLocationError(
+                f"the linearised problem cannot be evaluated at {x:.12g} ({error}): the family is "
+                "singular or undefined there (e.g. the force vanishes, so the force axis is undefined); "
+                f"move the bracket [{lower:.12g}, {upper:.12g}] away from it") from None
+        if not np.isfinite(lin.singular_values).all():
+            raise CriticalLocationError(f"the linearised problem at {x:.12g} is not finite; move the bracket "
+                                        f"[{lower:.12g}, {upper:.12g}] away from it")
+        return lin
+
+    lo, hi = at(lower), at(upper)
+    xtol = LOCATION_RTOL * max(abs(lower), abs(upper), 1.0)
+    sign_change = lo.signed_smallest * hi.signed_smallest < 0
+    if kernel_dimension == 1 and not sign_change:
+        raise CriticalLocationError(
+            f"no sign change of sign(det M) sigma_min on [{lower:.12g}, {upper:.12g}] "
+            f"({lo.signed_smallest:.3g} and {hi.signed_smallest:.3g}): a simple critical point is not "
+            "bracketed; move or widen the bracket, or ask for kernel_dimension=None to search a minimum")
+    try:
+        if sign_change and kernel_dimension in (None, 1):
+            found = root_on(lambda x: at(x).signed_smallest, lower, upper, xtol,
+                            fa=lo.signed_smallest, fb=hi.signed_smallest)
+            kind = "simple"
+        else:
+            found = minimum_on(lambda x: at(x).smallest, lower, upper, BRACKET_SAMPLES, xtol)
+            kind = "double"
+    except LocationError as error:
+        raise CriticalLocationError(f"{error}; move or widen the bracket") from None
+    lin = at(found.x)
+    references = [lo.singular_values, hi.singular_values]
+    dimension = vanishing(lin.singular_values, references)
+    if dimension == 0:
+        ratio = lin.smallest / max(lo.smallest, hi.smallest)
+        raise CriticalLocationError(
+            f"no singular point in [{lower:.12g}, {upper:.12g}]: the smallest singular value "
+            f"{lin.smallest:.3e} at {found.x:.12g} is {ratio:.2e} of its values at the ends "
+            f"(a zero is below {CONFIRM_RATIO:g}); widen or move the bracket")
+    return CriticalPoint(found.x, lin.smallest, dimension, kind)
+
+
+def trivial_linearization(problem: BoundaryValueProblem, parameter: str, mesh: np.ndarray,
+                          steps: int = DEFAULT_STEPS) -> Callable[[float], Linearization]:
+    """parameter value -> the linearised problem about ``problem``'s trivial solution there
+    (``problem.trivial``: the helix, straight rod or ring of that twist), on ``mesh``."""
+    if problem.trivial is None:
+        raise CriticalLocationError(f"{problem.name} knows no trivial branch to linearise about")
+
+    def at(value: float) -> Linearization:
+        held = problem.with_parameters(**{parameter: value})
+        trivial = problem.trivial(held.parameters)
+        unknowns = np.array([trivial.unknowns[name] for name in problem.unknowns])
+        return linearize(solution_from_states(held, mesh, trivial.states(mesh), unknowns), steps=steps)
+
+    return at
+
+
+def critical_points_along(problem: BoundaryValueProblem, parameter: str, values: np.ndarray,
+                          mesh: np.ndarray | None = None, steps: int = DEFAULT_STEPS) -> list[CriticalPoint]:
+    """Every critical point of the linearised problem about the trivial branch over the grid
+    ``values`` of ``parameter``: the simple ones where sign(det M) sigma_min changes sign
+    between neighbours, the double ones at V-shaped dips of sigma_min without a sign change
+    (a minimum below DIP_DEPTH of its larger neighbour, the screen of
+    :class:`rodbvp.continuation.events.DoubleKernel`), each located and confirmed by
+    :func:`locate_critical`.  Dips that are not zeros are dropped; grid points where the
+    problem is undefined are skipped.  Two critical points closer than the grid spacing can
+    hide each other: choose the grid finer than their distance."""
+    mesh = np.linspace(T_START, T_END, DEFAULT_MESH) if mesh is None else mesh
+    at = trivial_linearization(problem, parameter, mesh, steps)
+    values = np.asarray(values, dtype=float)
+    lins: list[Linearization | None] = []
+    for value in values:
+        try:
+            lins.append(at(value))
+        except (ValueError, np.linalg.LinAlgError):
+            lins.append(None)
+    found: list[CriticalPoint] = []
+    for i in range(len(values) - 1):
+        a, b = lins[i], lins[i + 1]
+        if a is None or b is None:
+            continue
+        if a.signed_smallest * b.signed_smallest < 0:
+            found.append(locate_critical(at, values[i], values[i + 1], kernel_dimension=1))
+        elif 0 < i and lins[i - 1] is not None and _dip(lins[i - 1], a, b):
+            try:
+                found.append(locate_critical(at, values[i - 1], values[i + 1], kernel_dimension=2))
+            except CriticalLocationError:
+                continue
+    return found
+
+
+def _dip(before: Linearization, middle: Linearization, after: Linearization) -> bool:
+    """A V-shaped dip of sigma_min at ``middle`` without a sign change on either side."""
+    no_sign_change = (before.signed_smallest * middle.signed_smallest > 0
+                      and middle.signed_smallest * after.signed_smallest > 0)
+    return (no_sign_change and middle.smallest < min(before.smallest, after.smallest)
+            and middle.smallest <= DIP_DEPTH * max(before.smallest, after.smallest))

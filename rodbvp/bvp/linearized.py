@@ -107,8 +107,38 @@ class Linearization:
 
 
 def linearize(solution: Solution, steps: int = DEFAULT_STEPS, record: bool = False) -> Linearization:
-    """Shooting matrix of the linearised BVP about ``solution`` (with ``record``, also the
-    variational solution X(t) at every step, for predictors along null directions)."""
+    """Shooting matrix of the linearised BVP about ``solution``.
+
+    Parameters
+    ----------
+    solution : Solution
+    steps : int
+        Runge-Kutta steps on [-1/2, 1/2] (fixed, so that the result is smooth in the
+        solution's parameters).
+    record : bool
+        Also keep the variational solution X(t) at every step (predictors along null
+        directions, :meth:`Linearization.perturbation`).
+
+    Returns
+    -------
+    Linearization
+        The shooting matrix M (conditions x (states + unknowns)) and its SVD.
+
+    Raises
+    ------
+    ValueError
+        When the linearised problem is not finite along the solution.
+
+    Examples
+    --------
+    >>> from rodbvp.exact.helix import Helix
+    >>> from rodbvp.problems.helix_problems import force_axis_problem
+    >>> from rodbvp.bvp.solve import solution_from_states
+    >>> problem, (t, y, p) = force_axis_problem(Helix(alpha=0.7854, s3=1.2), "a")
+    >>> lin = linearize(solution_from_states(problem, t, y, p))
+    >>> lin.matrix.shape, bool(lin.smallest > 1e-3)
+    ((9, 9), True)
+    """
     problem = solution.problem
     t = np.linspace(T_START, T_END, 2 * steps + 1)
     y = solution(t)
@@ -120,6 +150,10 @@ def linearize(solution: Solution, steps: int = DEFAULT_STEPS, record: bool = Fal
     _, ja, jb, jp = problem.evaluate_bc(y[:, 0], y[:, -1], full)
     bp = jp[:, problem.unknown_index]
     matrix = np.hstack([ja + jb @ X[:, :n], jb @ X[:, n:] + bp])
+    if not np.isfinite(matrix).all():
+        raise ValueError(f"{problem.name}: the linearised problem is not finite along this solution (the "
+                         "equations are singular on it, e.g. |F| = 0 in the cylindrical formulation, where "
+                         "the force axis is undefined)")
     _, sigma, vt = np.linalg.svd(matrix)
     if record:
         return Linearization(matrix, sigma, vt, n, t[::2], history)

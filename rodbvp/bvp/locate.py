@@ -24,6 +24,15 @@ from scipy.optimize import brentq, minimize_scalar
 ROOT_RTOL = 4 * np.finfo(float).eps
 #: How far from a failed evaluation the sign change is confirmed: h = xtol x 10^k, k < this.
 CONFIRM_WIDENINGS = 4
+#: A singular value at a located singular point vanishes when it is below this fraction of
+#: its values at the reference points around it (:func:`vanishing`).
+CONFIRM_RATIO = 1e-4
+#: A local minimum of a singular value sampled along a family is a candidate zero (a double
+#: kernel, where no determinant changes sign) when it is below this fraction of its larger
+#: neighbour: a V-shaped |c (x - x*)| sampled at three points, the middle one nearest to x*,
+#: gives at most 1/3 (1/2 with spacings that grow by 1.5 between them), while a smooth minimum
+#: of a non-vanishing value sampled finely gives nearly 1.
+DIP_DEPTH = 0.5
 
 
 class LocationError(RuntimeError):
@@ -99,6 +108,41 @@ def _around_failure(measure: Callable[[float], float], failed: _FailedTrial, a: 
                         f"across it confirms a root there", (a, b)) from None
 
 
+def vanishing(located: np.ndarray, references: list[np.ndarray]) -> int:
+    """The number of singular values (arrays sorted largest first) that vanish at a located
+    singular point, judged against the problem's own scale rather than sigma_max.
+
+    Near a zero at x*, a vanishing singular value behaves like c |x - x*|, so at a point located
+    to ~1e-9 of the interval its ratio to its values at points ~the interval away (the
+    ``references``) is ~1e-9, while a singular value that does not vanish keeps a ratio of
+    order one -- whatever the size of the matrix's entries (on a nearly straight helix every
+    singular value is small, ~kappa0^2, and sigma_min / sigma_max < 1e-6 at regular points).
+    The k-th smallest counts while it is below CONFIRM_RATIO times its largest reference value:
+    1e-4 leaves orders of margin on both sides.
+    """
+    count = 0
+    for k in range(1, located.size + 1):
+        scale = max(ref[-k] for ref in references)
+        if located[-k] <= CONFIRM_RATIO * scale:
+            count += 1
+        else:
+            break
+    return count
+
+
+def gap_dimension(singular_values: np.ndarray, largest: int = 3) -> int:
+    """How many of the smallest singular values (sorted largest first) lie below a gap of
+    CONFIRM_RATIO from the next one: the kernel dimension of a matrix at a located singular
+    point judged from its own spectrum (when no neighbouring point gives a reference), at most
+    ``largest``; 0 without such a gap."""
+    ascending = np.sort(np.asarray(singular_values))
+    dimension = 0
+    for j in range(1, min(largest, ascending.size - 1) + 1):
+        if ascending[j - 1] <= CONFIRM_RATIO * ascending[j]:
+            dimension = j
+    return dimension
+
+
 def stencil_root(measure: Callable[[float], float], x0: float, h: float, a: float, b: float
                  ) -> tuple[float, np.ndarray, np.ndarray]:
     """Refine a root near ``x0`` from four samples at x0 + h (-2, -1, 1, 2) (shifted to stay in
@@ -137,9 +181,10 @@ def lagrange_weights(xs: np.ndarray, x: float) -> np.ndarray:
 
 def minimum_on(measure: Callable[[float], float], a: float, b: float, samples: int,
                xtol: float) -> Located:
-    """The smallest minimum of ``measure`` on [a, b]: the best of ``samples`` interior
-    samples, refined by Brent's minimiser to ``xtol`` in x.  Evaluations that raise count as
-    +inf (the minimum is not there)."""
+    """The smallest interior minimum of ``measure`` on [a, b]: the best of ``samples`` samples
+    between the ends, refined by Brent's minimiser (golden section and parabolic steps, which
+    also converge on the V-shaped minimum of a singular value) to ``xtol`` in x.  Evaluations
+    that raise count as +inf (the minimum is not there)."""
 
     def guarded(x: float) -> float:
         try:
@@ -148,11 +193,15 @@ def minimum_on(measure: Callable[[float], float], a: float, b: float, samples: i
             return np.inf
 
     grid = np.linspace(a, b, samples + 2)
-    values = [guarded(x) for x in grid[1:-1]]
-    if not np.isfinite(values).any():
+    values = np.array([guarded(x) for x in grid])
+    if not np.isfinite(values[1:-1]).any():
         raise LocationError(f"the measure cannot be evaluated anywhere inside [{a:.12g}, {b:.12g}]", (a, b))
-    best = int(np.argmin(values)) + 1
-    lower, upper = float(grid[best - 1]), float(grid[best + 1])
-    result = minimize_scalar(guarded, bounds=(lower, upper), method="bounded", options={"xatol": xtol})
-    x = float(result.x) if np.isfinite(result.fun) and result.fun <= values[best - 1] else float(grid[best])
-    return Located(x, guarded(x), (lower, upper))
+    best = int(np.argmin(values))
+    if best in (0, grid.size - 1):
+        raise LocationError(f"the smallest value on [{a:.12g}, {b:.12g}] lies at its end {grid[best]:.12g}: "
+                            "no interior minimum", (a, b))
+    triple = (float(grid[best - 1]), float(grid[best]), float(grid[best + 1]))
+    result = minimize_scalar(guarded, bracket=triple, method="brent",
+                             options={"xtol": xtol / max(abs(triple[1]), 1.0)})
+    x = float(result.x) if np.isfinite(result.fun) and result.fun <= values[best] else triple[1]
+    return Located(x, guarded(x), (triple[0], triple[2]))

@@ -218,7 +218,7 @@ def solve(problem: BoundaryValueProblem, guess, tol: float = DEFAULT_TOL,
     >>> from rodbvp.problems.helix_problems import force_axis_problem
     >>> problem, guess = force_axis_problem(Helix(alpha=0.7, s3=1.2), "a")
     >>> solution = solve(problem, guess)
-    >>> solution.converged, round(solution.nu, 6) == round(Helix(alpha=0.7, s3=1.2).tension, 6)
+    >>> solution.converged, bool(abs(solution.nu - Helix(alpha=0.7, s3=1.2).tension) < 1e-10)
     (True, True)
     """
     if isinstance(guess, Solution):

@@ -15,16 +15,10 @@ Each detector has a ``kind`` (AUTO's type), ``crossed(before, previous, new)`` a
 **No label without proof.**  A sign change is not yet a branch point: the bordered matrix's
 determinant also changes sign where the tangent's orientation flips or the corrector crossed
 to another branch, without any singular value vanishing.  A located branch point is confirmed
-only where singular values of A vanish, judged against the problem's own scale: near a zero at
-lambda*, sigma_k(lambda) ~ c_k |lambda - lambda*| for the vanishing ones, so at a point located
-to delta ~ 1e-10 ds their ratio to the values at the segment's ends (at distances ~ds) is
-~1e-10, while the singular values that do not vanish keep a ratio of order one.  A ratio below
-CONFIRM_RATIO counts a singular value as vanishing: 1e-4 leaves six orders of margin above a
-converged location and four below the ratio of a sign change without a zero.  The kernel
-dimension is the number of vanishing singular values; a sign change whose smallest singular
+only where singular values of A vanish, judged against their values at the segment's ends
+(:func:`rodbvp.bvp.locate.vanishing`: a scale every problem carries with it); the kernel
+dimension is the number of vanishing singular values.  A sign change whose smallest singular
 value does not vanish is kept as "unconfirmed", with its numbers, and labels nothing.
-(A threshold against sigma_max alone does not scale: on a nearly straight helix every
-singular value is small, sigma ~ kappa0^2, and sigma_min / sigma_max < 1e-6 at regular points.)
 """
 
 from __future__ import annotations
@@ -32,20 +26,11 @@ from __future__ import annotations
 from collections.abc import Callable
 from dataclasses import dataclass
 
-from rodbvp.bvp.locate import LocationError, minimum_on, root_on, stencil_root
+from rodbvp.bvp.locate import CONFIRM_RATIO, DIP_DEPTH, LocationError, minimum_on, root_on, stencil_root, vanishing
 from rodbvp.bvp.solve import Solution
 from rodbvp.continuation.points import BRACKETED, LOCATED, UNCONFIRMED, Point, SpecialPoint
 from rodbvp.continuation.segment import Segment
 
-#: A singular value at a located point vanishes when it is below this fraction of its value
-#: at the neighbouring points (module docstring).
-CONFIRM_RATIO = 1e-4
-#: A local minimum of sigma_min is a candidate double kernel when it is below this fraction of
-#: its larger neighbour: a V-shaped |c (lambda - lambda*)| sampled at three points, the middle
-#: one nearest to lambda*, gives at most 1/3 (1/2 with steps that grow by 1.5 between them),
-#: while a smooth minimum of a non-vanishing sigma sampled at steps much shorter than its
-#: curvature radius gives nearly 1.
-DIP_DEPTH = 0.5
 #: Interior samples of sigma_min that bracket its minimum before Brent refines it.
 MINIMUM_SAMPLES = 7
 #: Where Brent stops when locating a branch point, relative to the segment, and the spacing
@@ -68,20 +53,6 @@ class Finding:
 
     point: Point | None
     special: SpecialPoint
-
-
-def vanishing(located: Point, references: list[Point]) -> int:
-    """The number of singular values of the bordered matrix at ``located`` that vanish: the
-    k-th smallest counts while it is below CONFIRM_RATIO times its largest value at the
-    ``references`` (module docstring)."""
-    count = 0
-    for k in range(1, located.singular_values.size + 1):
-        scale = max(ref.singular_values[-k] for ref in references)
-        if located.singular_values[-k] <= CONFIRM_RATIO * scale:
-            count += 1
-        else:
-            break
-    return count
 
 
 def _bracketed(kind: str, previous: Point, new: Point, error: Exception, event: str = "") -> Finding:
@@ -140,7 +111,7 @@ class BranchPoint:
         except (LocationError, RuntimeError) as error:
             return _bracketed(self.kind, previous, new, error)
         bracket = (previous.parameter, new.parameter)
-        dimension = vanishing(point, [previous, new])
+        dimension = vanishing(point.singular_values, [previous.singular_values, new.singular_values])
         if dimension == 0:
             ratio = point.sigma_min / max(previous.sigma_min, new.sigma_min)
             message = (f"detected, not confirmed: the BP test changes sign between {previous.parameter:.10g} "
@@ -177,7 +148,7 @@ class DoubleKernel:
             return _bracketed(self.kind, before, new, error)
         point.ds = found.x
         references = [before, previous, new]
-        dimension = vanishing(point, references)
+        dimension = vanishing(point.singular_values, [ref.singular_values for ref in references])
         if dimension == 0:
             ratio = point.sigma_min / max(ref.sigma_min for ref in references)
             message = (f"detected, not confirmed: sigma_min has a minimum {point.sigma_min:.3e} at "

@@ -18,6 +18,7 @@ from collections.abc import Sequence
 
 import numpy as np
 
+from rodbvp.bvp.locate import gap_dimension
 from rodbvp.bvp.problem import BoundaryValueProblem
 from rodbvp.bvp.solve import Solution
 from rodbvp.continuation.analysis import null_space
@@ -72,8 +73,14 @@ def switch(engine, branch: Branch, point: Point, senses: Sequence[float] = (1.0,
     start = Solution(other.extended, point.solution.t, point.solution.y, point.solution.p,
                      diagnostics=point.solution.diagnostics)
     scales = branch.scales
-    bp = point if problem is None else other.analyse(start, point.tangent, scales)
-    direction = bifurcation_direction(bp, branch_tangent(branch, point), scales, point.kernel_dimension)
+    if problem is None:
+        bp, dimension = point, point.kernel_dimension
+    else:
+        # the kernel in the other formulation (a phase condition may have made it simple)
+        bp = other.analyse(start, point.tangent, scales)
+        _, sigma, _ = np.linalg.svd(bp.linearization.matrix / scales.weights)
+        dimension = max(gap_dimension(sigma), 1)
+    direction = bifurcation_direction(bp, branch_tangent(branch, point), scales, dimension)
     branches = []
     for sense in senses:
         new = other.run(start, initial_tangent=sense * direction, origin=(branch.id, point.label), parent=branch)

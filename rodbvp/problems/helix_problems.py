@@ -178,7 +178,7 @@ def force_axis_problem(helix: Helix, kind: str = "a", length: float | None = Non
         gauges=("kappa1(-L/2) = 0: rotation of the cross section about the tangent",
                 "theta(-L/2) = 0: the Frenet reference frame starts as the material frame",
                 "phi(-L/2): rotation about the force axis", "z(-L/2): translation along it"),
-        trivial=_trivial(helix, layout, length, lambda p: replace(helix, s3=p["s3"])),
+        trivial=_trivial(helix, layout, length, lambda p: _on_side(helix, p["s3"], domain, reason)),
         domain={"s3": ParameterDomain(*domain, reason)},
     )
     return problem, (t, y, np.array([helix.tension]))
@@ -188,6 +188,15 @@ def _frenet_frame(helix: Helix, s: np.ndarray) -> np.ndarray:
     """Quaternions (4, m) of the helix's Frenet frame (N, B, T) at arclengths s: the material
     frame of the helix of this geometry with q = 0."""
     return replace(helix, s3=helix.chi3 * (helix.torsion - helix.c3)).frame_quaternion(s)
+
+
+def _on_side(helix: Helix, s3: float, domain: tuple[float, float], reason: str) -> Helix:
+    """The helix at ``s3``, refused outside the force-axis problem's domain (beyond tau0 its
+    force axis is reversed and the problem's held Delta phi, Delta z no longer fit it)."""
+    if not domain[0] <= s3 <= domain[1]:
+        raise ValueError(f"s3 = {s3:.6g} lies outside the problem's domain ({domain[0]:.6g}, {domain[1]:.6g}): "
+                         f"{reason}")
+    return replace(helix, s3=s3)
 
 
 def _untwisted_end_frame(helix: Helix, length: float) -> np.ndarray:

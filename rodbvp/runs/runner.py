@@ -128,9 +128,9 @@ def run_config(path: Path | str, out: Path | str | None = None, progress: bool =
     direction = float(cont.get("direction", 1.0))
     settings = settings_from(cont)
     problem, guess = build_problem(config["problem"])
-    if parameter not in problem.parameter_names:
-        raise ConfigError(f"[continuation] parameter {parameter!r} is not a parameter of {problem.name}; "
-                          f"choose one of {problem.parameter_names}")
+    if parameter not in problem.held_parameters:
+        raise ConfigError(f"[continuation] parameter {parameter!r} cannot be continued in {problem.name}; "
+                          f"choose one of its held parameters {problem.held_parameters}")
     switch = dict(config.get("switch", {}))
     _check_keys("switch", switch, SWITCH_KEYS)
     started = time.perf_counter()
