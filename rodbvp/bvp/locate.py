@@ -24,6 +24,9 @@ from scipy.optimize import brentq, minimize_scalar
 ROOT_RTOL = 4 * np.finfo(float).eps
 #: How far from a failed evaluation the sign change is confirmed: h = xtol x 10^k, k < this.
 CONFIRM_WIDENINGS = 4
+#: A Chebyshev point this close (relative to the interval) to a root of the interpolant sees the
+#: measure's noise there (:func:`chebyshev_roots`), and the next degree's points are used.
+CHEBYSHEV_GUARD = 1e-3
 #: A singular value at a located singular point vanishes when it is below this fraction of
 #: its values at the reference points around it (:func:`vanishing`).
 CONFIRM_RATIO = 1e-4
@@ -143,29 +146,30 @@ def gap_dimension(singular_values: np.ndarray, largest: int = 3) -> int:
     return dimension
 
 
-def stencil_root(measure: Callable[[float], float], x0: float, h: float, a: float, b: float
-                 ) -> tuple[float, np.ndarray, np.ndarray]:
-    """Refine a root near ``x0`` from four samples at x0 + h (-2, -1, 1, 2) (shifted to stay in
-    [a, b]): the root of their cubic interpolant nearest x0, and the samples (xs, values).
+def chebyshev_roots(measure: Callable[[float], float], a: float, b: float, degree: int
+                    ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """The roots in [a, b] of the interpolant of ``measure`` at the ``degree`` + 1 Chebyshev
+    points of [a, b], and those points and values: (roots, nodes, values).
 
-    For measures that cannot be evaluated close to their root (a corrector at a branch point,
-    whose round-off grows like 1 / distance), the samples keep their distance h and the
-    interpolant, exact to O(h^4), carries the precision.
+    For measures that cannot be evaluated accurately close to their roots (a corrector near a
+    branch point carries round-off amplified like 1 / distance): the Chebyshev points keep
+    their distance from a root, the interpolant of a function analytic on the interval
+    converges geometrically in the degree, and it carries the precision.  Should a point fall
+    within CHEBYSHEV_GUARD of the interval of a root, the points of the next degree are used.
     """
-    offsets = np.array([-2.0, -1.0, 1.0, 2.0])
-    shift = min(0.0, (b - x0) / h - offsets[-1]) + max(0.0, (a - x0) / h - offsets[0])
-    xs = x0 + h * (offsets + shift)
-    try:
-        values = np.array([measure(x) for x in xs])
-    except (RuntimeError, ValueError) as error:
-        raise LocationError(f"the measure cannot be evaluated around {x0:.12g}: {error}", (a, b)) from None
-    roots = np.roots(np.polyfit((xs - x0) / h, values, 3))
-    real = roots[np.abs(roots.imag) < 1e-9].real
-    inside = real[(real >= (xs[0] - x0) / h) & (real <= (xs[-1] - x0) / h)]
-    if inside.size == 0:
-        raise LocationError(f"the cubic through the samples around {x0:.12g} has no root among them "
-                            f"(values {values})", (a, b))
-    return float(x0 + h * inside[np.argmin(np.abs(inside))]), xs, values
+    for order in (degree, degree + 1):
+        k = np.arange(order + 1)
+        nodes = 0.5 * (a + b) + 0.5 * (b - a) * np.cos(np.pi * (2 * k + 1) / (2 * (order + 1)))
+        try:
+            values = np.array([measure(x) for x in nodes])
+        except (RuntimeError, ValueError) as error:
+            raise LocationError(f"the measure cannot be evaluated on [{a:.12g}, {b:.12g}]: {error}", (a, b)) from None
+        roots = np.polynomial.Chebyshev.fit(nodes, values, order, domain=[a, b]).roots()
+        roots = np.sort(roots[np.abs(roots.imag) <= CHEBYSHEV_GUARD * (b - a)].real)
+        roots = roots[(roots >= a) & (roots <= b)]
+        if roots.size == 0 or np.abs(nodes[:, None] - roots[None, :]).min() > CHEBYSHEV_GUARD * (b - a):
+            return roots, nodes, values
+    return roots, nodes, values
 
 
 def lagrange_weights(xs: np.ndarray, x: float) -> np.ndarray:

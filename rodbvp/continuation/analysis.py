@@ -46,10 +46,11 @@ def analyse(solution: Solution, scales: BranchScales, variational_steps: int,
     _, _, vt = np.linalg.svd(scaled)
     tangent = oriented(vt[-1], previous_tangent, orientation)
     bordered = np.vstack([scaled, tangent])
-    sign, _ = np.linalg.slogdet(bordered)
+    sign, log_det = np.linalg.slogdet(bordered)
     sigma = np.linalg.svd(bordered, compute_uv=False)
     values = {name: float(fn(solution)) for name, fn in (events or {}).items()}
-    return Point(solution, tangent, float(sign * sigma[-1]), sigma, events=values, linearization=lin)
+    return Point(solution, tangent, float(sign * sigma[-1]), sigma, float(log_det), events=values,
+                 linearization=lin)
 
 
 def null_space(point: Point, scales: BranchScales, dimension: int) -> np.ndarray:

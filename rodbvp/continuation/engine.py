@@ -235,22 +235,29 @@ class Continuation:
                     continue
                 step += 1
                 new.ds = ds
-                # 4: special points on the segment (a switched branch's first segment starts at
+                # 4: a bound or the domain's edge crossed: the segment ends there, at the
+                # located end point (the special points beyond it belong to a wider run)
+                edge = bound.edge(current, new)
+                length = ds
+                if edge is not None:
+                    end = bound.locate(Segment(self.extended, scales, s, current, new, ds), None, current, new)[0]
+                    if end.point is not None:
+                        new, length = end.point, end.point.ds
+                # 5: special points on the segment (a switched branch's first segment starts at
                 # the singular BP itself, where the test functions are not defined)
                 before = branch.points[-2] if len(branch.points) >= 2 else None
                 if not (switched and len(branch.points) == 1):
-                    for finding in self._special_points(branch, before, current, new, ds):
+                    for finding in self._special_points(branch, before, current, new, length):
                         self._record_finding(branch, finding, step)
-                # 5: stops
-                edge = bound.edge(current, new)
+                # 6: stops
                 if edge is not None:
-                    self._stop_at(branch, bound, stops[edge], current, new, ds, step)
+                    self._stop_at(branch, new if end.point is not None else None, stops[edge], step, edge, end)
                     break
                 if any(stop(new.solution) for stop in s.stop_when):
                     self._record(branch, self._labelled(new, "EP"), step)
                     branch.stop = Stop.CONDITION
                     break
-                # 6: record, grow
+                # 7: record, grow
                 self._record(branch, new, step)
                 current = new
                 if bar is not None:
@@ -314,21 +321,19 @@ class Continuation:
                 length = ds if not from_before else float(
                     before.tangent @ branch.scales.scaled(new.u - before.u))
                 segments[from_before] = Segment(self.extended, branch.scales, self.settings, origin, new, length)
-            findings.append(detector.locate(segments[from_before], before, previous, new))
+            findings += detector.locate(segments[from_before], before, previous, new)
         reference = previous.tangent
         return sorted(findings, key=lambda f: float(reference @ branch.scales.scaled(
             (f.point.u if f.point is not None else new.u) - previous.u)))
 
-    def _stop_at(self, branch: Branch, bound: Bound, stop: tuple[Stop, str], current: Point, new: Point,
-                 ds: float, step: int) -> None:
-        """End the branch at a bound or the domain's edge, located on the segment (or, when
-        that fails, at the last point, with a warning: the run goes on)."""
-        segment = Segment(self.extended, branch.scales, self.settings, current, new, ds)
-        finding = bound.locate(segment, None, current, new)
-        if finding.point is not None:
-            self._record(branch, self._labelled(finding.point, "EP"), step)
+    def _stop_at(self, branch: Branch, end: Point | None, stop: tuple[Stop, str], step: int, edge: float,
+                 finding: Finding) -> None:
+        """End the branch at a bound or the domain's edge: at the located end point (or, when it
+        could not be located, at the last point, with a warning: the run goes on)."""
+        if end is not None:
+            self._record(branch, self._labelled(end, "EP"), step)
         else:
-            branch.warnings.append(f"the end at {self.parameter} = {bound.edge(current, new):g} was not located "
+            branch.warnings.append(f"the end at {self.parameter} = {edge:g} was not located "
                                    f"({finding.special.message}); the branch ends at its last point")
             self._mark_endpoint(branch, step)
         branch.stop, branch.stop_detail = stop

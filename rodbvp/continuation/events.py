@@ -2,7 +2,7 @@
 and confirmed on the segment between them (:class:`~rodbvp.continuation.segment.Segment`).
 
 Each detector has a ``kind`` (AUTO's type), ``crossed(before, previous, new)`` and
-``locate(segment, previous, new) -> Finding``; a new detector is a new class.
+``locate(segment, before, previous, new) -> list[Finding]``; a new detector is a new class.
 
 * :class:`Fold` (LP): the tangent's parameter component changes sign.
 * :class:`BranchPoint` (BP): sign(det A) sigma_min(A) changes sign (A the bordered matrix).
@@ -26,24 +26,32 @@ from __future__ import annotations
 from collections.abc import Callable
 from dataclasses import dataclass
 
-from rodbvp.bvp.locate import CONFIRM_RATIO, DIP_DEPTH, LocationError, minimum_on, root_on, stencil_root, vanishing
+from rodbvp.bvp.locate import (
+    CONFIRM_RATIO,
+    DIP_DEPTH,
+    LocationError,
+    chebyshev_roots,
+    minimum_on,
+    root_on,
+    vanishing,
+)
 from rodbvp.bvp.solve import Solution
 from rodbvp.continuation.points import BRACKETED, LOCATED, UNCONFIRMED, Point, SpecialPoint
 from rodbvp.continuation.segment import Segment
 
 #: Interior samples of sigma_min that bracket its minimum before Brent refines it.
 MINIMUM_SAMPLES = 7
-#: Where Brent stops when locating a branch point, relative to the segment, and the spacing
-#: of the four correctors whose cubic gives the root.  Near a branch point a corrector carries
-#: round-off amplified by its Jacobian's condition number, ~ e / d at a distance d, which moves
-#: the BP test at first order at a transcritical point (measured on the family III point of
-#: problem (a) at alpha = pi/4: e ~ 1e-15 in tau x delta, so the noise swamps the test function
-#: tau ~ 0.2 d below d ~ 1e-7 ds).  Brent stops at 1e-5 ds, well above that; the stencil at
-#: 1e-4 ds keeps the noise at ~1e-11 in tau, ~1e-10 ds in the root, and its cubic interpolant
-#: (exact to ~(1e-4 ds)^4) gives the root, where the stored point is the interpolant of the
-#: four correctors.
-BP_BRENT_RTOL = 1e-5
-BP_STENCIL_RTOL = 1e-4
+#: Degree of the Chebyshev interpolant of det A whose roots are the branch points on a segment.  Near a
+#: branch point a corrector carries round-off amplified by its Jacobian's condition number,
+#: ~ e / d at a distance d, which moves the BP test at first order at a transcritical point
+#: (measured: e ~ 2e-16 to 1e-15 in tau x delta on helices, while the slope of tau is 0.2 at
+#: alpha = pi/4 and 1e-4 at alpha = pi/64, where tau ~ kappa0^2): no root finder that closes in
+#: on the root can beat that noise.  The Chebyshev points of the segment keep their distance
+#: from the root, tau is analytic in delta there, and degree 10 put every helix branch point
+#: measured (families I and III of problem (a), clamped helices at alpha = pi/4 and pi/64) within
+#: 2e-10 of the linearised problem's (degree 6: 5e-9, 8: 6e-10, 12: no better); the stored point
+#: is the same interpolant of the correctors' states, at the root.
+BP_DEGREE = 10
 
 
 @dataclass
@@ -86,8 +94,8 @@ class Fold:
     def crossed(self, before: Point | None, previous: Point, new: Point) -> bool:
         return previous.lp_test * new.lp_test < 0
 
-    def locate(self, segment: Segment, before: Point | None, previous: Point, new: Point) -> Finding:
-        return _root(self.kind, segment, previous, new, lambda pt: pt.lp_test)
+    def locate(self, segment: Segment, before: Point | None, previous: Point, new: Point) -> list[Finding]:
+        return [_root(self.kind, segment, previous, new, lambda pt: pt.lp_test)]
 
 
 class BranchPoint:
@@ -100,29 +108,35 @@ class BranchPoint:
     def crossed(self, before: Point | None, previous: Point, new: Point) -> bool:
         return previous.bp_test * new.bp_test < 0
 
-    def locate(self, segment: Segment, before: Point | None, previous: Point, new: Point) -> Finding:
-        measure = lambda delta: segment.at(delta).bp_test  # noqa: E731
-        try:
-            rough = root_on(measure, 0.0, segment.length, BP_BRENT_RTOL * segment.length,
-                            fa=previous.bp_test, fb=new.bp_test)
-            delta, deltas, _ = stencil_root(measure, rough.x, BP_STENCIL_RTOL * segment.length,
-                                            0.0, segment.length)
-            point = segment.interpolated(deltas, delta)
-        except (LocationError, RuntimeError) as error:
-            return _bracketed(self.kind, previous, new, error)
+    def locate(self, segment: Segment, before: Point | None, previous: Point, new: Point) -> list[Finding]:
         bracket = (previous.parameter, new.parameter)
-        dimension = vanishing(point.singular_values, [previous.singular_values, new.singular_values])
-        if dimension == 0:
-            ratio = point.sigma_min / max(previous.sigma_min, new.sigma_min)
-            message = (f"detected, not confirmed: the BP test changes sign between {previous.parameter:.10g} "
-                       f"and {new.parameter:.10g}, but sigma_min = {point.sigma_min:.3e} at the root "
-                       f"{point.parameter:.10g} is {ratio:.2e} of its value at the neighbours "
-                       f"(> {CONFIRM_RATIO:g}): a sign change without a singular point")
-            return Finding(None, SpecialPoint(self.kind, None, point.parameter, status=UNCONFIRMED,
-                                              bracket=bracket, test=point.bp_test, message=message))
-        point.kernel_dimension = dimension
-        return Finding(point, SpecialPoint(self.kind, None, point.parameter, kernel_dimension=dimension,
-                                           status=LOCATED, bracket=bracket, test=point.bp_test))
+        try:
+            # det A, not sign(det A) sigma_min: the determinant is analytic in delta, while
+            # sigma_min has kinks where two singular values cross (near-double kernels)
+            scale = previous.log_determinant
+            roots, nodes, _ = chebyshev_roots(lambda delta: segment.at(delta).determinant(scale), 0.0,
+                                              segment.length, BP_DEGREE)
+        except (LocationError, RuntimeError) as error:
+            return [_bracketed(self.kind, previous, new, error)]
+        if roots.size == 0:
+            return [_bracketed(self.kind, previous, new, "the interpolant of the BP test has no root on the segment")]
+        findings = []
+        for delta in roots:
+            point = segment.interpolated(nodes, delta)
+            dimension = vanishing(point.singular_values, [previous.singular_values, new.singular_values])
+            if dimension == 0:
+                ratio = point.sigma_min / max(previous.sigma_min, new.sigma_min)
+                message = (f"detected, not confirmed: the BP test changes sign between {previous.parameter:.10g} "
+                           f"and {new.parameter:.10g}, but sigma_min = {point.sigma_min:.3e} at the root "
+                           f"{point.parameter:.10g} is {ratio:.2e} of its value at the neighbours "
+                           f"(> {CONFIRM_RATIO:g}): a sign change without a singular point")
+                findings.append(Finding(None, SpecialPoint(self.kind, None, point.parameter, status=UNCONFIRMED,
+                                                           bracket=bracket, test=point.bp_test, message=message)))
+                continue
+            point.kernel_dimension = dimension
+            findings.append(Finding(point, SpecialPoint(self.kind, None, point.parameter, kernel_dimension=dimension,
+                                                        status=LOCATED, bracket=bracket, test=point.bp_test)))
+        return findings
 
 
 class DoubleKernel:
@@ -139,13 +153,13 @@ class DoubleKernel:
                 and previous.sigma_min <= DIP_DEPTH * max(before.sigma_min, new.sigma_min)
                 and previous.bp_test * new.bp_test > 0 and before.bp_test * previous.bp_test > 0)
 
-    def locate(self, segment: Segment, before: Point | None, previous: Point, new: Point) -> Finding:
+    def locate(self, segment: Segment, before: Point | None, previous: Point, new: Point) -> list[Finding]:
         try:
             found = minimum_on(lambda delta: segment.at(delta).sigma_min, 0.0, segment.length,
                                MINIMUM_SAMPLES, segment.xtol)
             point = segment.at(found.x)
         except (LocationError, RuntimeError) as error:
-            return _bracketed(self.kind, before, new, error)
+            return [_bracketed(self.kind, before, new, error)]
         point.ds = found.x
         references = [before, previous, new]
         dimension = vanishing(point.singular_values, [ref.singular_values for ref in references])
@@ -154,13 +168,13 @@ class DoubleKernel:
             message = (f"detected, not confirmed: sigma_min has a minimum {point.sigma_min:.3e} at "
                        f"{point.parameter:.10g}, {ratio:.2e} of its value at the neighbours "
                        f"(> {CONFIRM_RATIO:g}): not a singular point")
-            return Finding(None, SpecialPoint(self.kind, None, point.parameter, status=UNCONFIRMED,
-                                              bracket=(before.parameter, new.parameter), test=point.sigma_min,
-                                              message=message))
+            return [Finding(None, SpecialPoint(self.kind, None, point.parameter, status=UNCONFIRMED,
+                                               bracket=(before.parameter, new.parameter), test=point.sigma_min,
+                                               message=message))]
         point.kernel_dimension = dimension
-        return Finding(point, SpecialPoint(self.kind, None, point.parameter, kernel_dimension=dimension,
-                                           status=LOCATED, bracket=(before.parameter, new.parameter),
-                                           test=point.sigma_min))
+        return [Finding(point, SpecialPoint(self.kind, None, point.parameter, kernel_dimension=dimension,
+                                            status=LOCATED, bracket=(before.parameter, new.parameter),
+                                            test=point.sigma_min))]
 
 
 @dataclass(frozen=True)
@@ -174,8 +188,8 @@ class UserEvent:
     def crossed(self, before: Point | None, previous: Point, new: Point) -> bool:
         return previous.events[self.name] * new.events[self.name] < 0
 
-    def locate(self, segment: Segment, before: Point | None, previous: Point, new: Point) -> Finding:
-        return _root(self.kind, segment, previous, new, lambda pt: pt.events[self.name], event=self.name)
+    def locate(self, segment: Segment, before: Point | None, previous: Point, new: Point) -> list[Finding]:
+        return [_root(self.kind, segment, previous, new, lambda pt: pt.events[self.name], event=self.name)]
 
 
 @dataclass(frozen=True)
@@ -198,9 +212,9 @@ class Bound:
     def crossed(self, before: Point | None, previous: Point, new: Point) -> bool:
         return self.edge(previous, new) is not None
 
-    def locate(self, segment: Segment, before: Point | None, previous: Point, new: Point) -> Finding:
+    def locate(self, segment: Segment, before: Point | None, previous: Point, new: Point) -> list[Finding]:
         value = self.edge(previous, new)
-        return _root(self.kind, segment, previous, new, lambda pt: pt.parameter - value)
+        return [_root(self.kind, segment, previous, new, lambda pt: pt.parameter - value)]
 
 
 def user_events(events: dict[str, Callable[[Solution], float]]) -> list[UserEvent]:

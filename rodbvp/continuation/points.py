@@ -40,6 +40,8 @@ class Point:
     bp_test: float
     #: singular values of A, largest first
     singular_values: np.ndarray
+    #: log |det A| (det A is analytic along a branch, unlike sigma_min where singular values cross)
+    log_determinant: float = 0.0
     ds: float = 0.0
     type: str = ""
     label: int | None = None
@@ -59,6 +61,10 @@ class Point:
     @property
     def sigma_min(self) -> float:
         return float(self.singular_values[-1])
+
+    def determinant(self, log_scale: float) -> float:
+        """det A / exp(log_scale): the BP test's analytic form (the same sign)."""
+        return float(np.sign(self.bp_test) * np.exp(self.log_determinant - log_scale))
 
     @property
     def lp_test(self) -> float:

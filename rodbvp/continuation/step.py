@@ -99,7 +99,7 @@ def step_offset(origin: Point, new: Point, direction: np.ndarray, ds: float,
     predicted = origin.solution(t) + along * origin.linearization.perturbation(direction / scales.weights, t)
     weights = scales.weights[:n, None]
     offset_y = np.abs(weights * (new.solution(t) - predicted)).max()
-    return float(max(offset_u, offset_y) / ds)
+    return float(max(offset_u, offset_y) / abs(ds))
 
 
 def trivial_offset(solution: Solution, scales: BranchScales) -> float:

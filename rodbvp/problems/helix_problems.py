@@ -178,7 +178,7 @@ def force_axis_problem(helix: Helix, kind: str = "a", length: float | None = Non
         gauges=("kappa1(-L/2) = 0: rotation of the cross section about the tangent",
                 "theta(-L/2) = 0: the Frenet reference frame starts as the material frame",
                 "phi(-L/2): rotation about the force axis", "z(-L/2): translation along it"),
-        trivial=_trivial(helix, layout, length, lambda p: _on_side(helix, p["s3"], domain, reason)),
+        trivial=_trivial(helix, layout, length, lambda p: _on_side(helix, p["s3"], reason)),
         domain={"s3": ParameterDomain(*domain, reason)},
     )
     return problem, (t, y, np.array([helix.tension]))
@@ -190,12 +190,12 @@ def _frenet_frame(helix: Helix, s: np.ndarray) -> np.ndarray:
     return replace(helix, s3=helix.chi3 * (helix.torsion - helix.c3)).frame_quaternion(s)
 
 
-def _on_side(helix: Helix, s3: float, domain: tuple[float, float], reason: str) -> Helix:
-    """The helix at ``s3``, refused outside the force-axis problem's domain (beyond tau0 its
-    force axis is reversed and the problem's held Delta phi, Delta z no longer fit it)."""
-    if not domain[0] <= s3 <= domain[1]:
-        raise ValueError(f"s3 = {s3:.6g} lies outside the problem's domain ({domain[0]:.6g}, {domain[1]:.6g}): "
-                         f"{reason}")
+def _on_side(helix: Helix, s3: float, reason: str) -> Helix:
+    """The helix at ``s3``, refused on the other side of tau0 from ``helix`` (there its force
+    axis is reversed and the problem's held Delta phi, Delta z no longer fit it)."""
+    if (s3 - helix.torsion) * (helix.s3 - helix.torsion) <= 0:
+        raise ValueError(f"s3 = {s3:.6g} lies on the other side of tau0 = {helix.torsion:.6g} from this "
+                         f"problem's helix (s3 = {helix.s3:.6g}): {reason}")
     return replace(helix, s3=s3)
 
 
@@ -270,8 +270,14 @@ def _left_multiply(a: np.ndarray, q: np.ndarray) -> np.ndarray:
     return quaternion_product(np.broadcast_to(np.asarray(a, dtype=float)[:, None], q.shape), q)
 
 
+#: Default mesh of the twisted ring: its frame and position turn once round the ring, and 301
+#: nodes hold the exact circle within the solve checks at the default tolerance (101 leave an
+#: ODE residual of 1e-5; a run at a looser tolerance may take fewer, as michell_ring.toml does).
+RING_NODES = 301
+
+
 def twisted_ring(twist: float, chi3: float = 2.0 / 3.0, radius: float = 1.0,
-                 nodes: int = 101, twist_free: bool = True,
+                 nodes: int = RING_NODES, twist_free: bool = True,
                  fix_shift: bool = False) -> tuple[BoundaryValueProblem, tuple]:
     """Michell's problem: a closed isotropic ring whose ends are joined with the cross
     section turned by ``twist`` (the parameter ``twist`` = kappa3 L) about the tangent.
