@@ -20,6 +20,8 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
+from rodbvp.continuation.observers import Observer
+
 #: Columns every row has, in this order; parameters and measures follow.
 BASE_COLUMNS = ("branch", "point", "label", "type", "status", "step", "ds", "parameter", "value",
                 "s3", "f", "j", "nu", "energy", "L")
@@ -28,8 +30,10 @@ POINT_TYPES = ("EP", "LP", "BP", "UZ", "")
 
 
 @dataclass
-class BranchWriter:
-    """Appends rows and solutions of any number of branches to one output folder."""
+class BranchWriter(Observer):
+    """Appends rows and solutions of any number of branches to one output folder (an
+    :class:`~rodbvp.continuation.observers.Observer` of the engine, which also numbers the
+    branches and the labels)."""
 
     folder: Path
     columns: list[str] = field(default_factory=list)
@@ -97,6 +101,21 @@ class BranchWriter:
     def mark(self, row: dict) -> None:
         """A labelled row for special_points.csv only (a point already in points.csv)."""
         self._append(self.special_path, row)
+
+    # -- the observer interface ------------------------------------------------------
+    def point(self, branch, point, row: dict) -> None:
+        problem = point.solution.problem
+        self.write(row, point.solution.t, point.solution.y, point.solution.p, problem.parameter_names,
+                   problem.unknowns, problem.equations.layout.names)
+
+    def special(self, branch, special, row: dict) -> None:
+        self.mark(row)
+
+    def marked(self, branch, point, row: dict) -> None:
+        self.mark(row)
+
+    def finished(self, branch) -> None:
+        self.close()
 
     def close(self) -> None:
         """Rewrite points.parquet from the CSV (where pyarrow is present)."""

@@ -42,6 +42,7 @@ from rodbvp.continuation.arclength import continuation_problem, point_vector
 from rodbvp.continuation.branch import BranchWriter, load_solution, read_points
 from rodbvp.continuation.events import Bound, BranchPoint, DoubleKernel, Finding, Fold, user_events
 from rodbvp.continuation.measures import table_row
+from rodbvp.continuation.observers import Observer, ProgressBar
 from rodbvp.continuation.points import (
     LOCATED,
     Branch,
@@ -74,17 +75,21 @@ class Continuation:
         A held parameter of ``problem`` (``problem.held_parameters``).
     settings : ContinuationSettings, optional
     writer : BranchWriter, optional
-        Writes every point to disk as it is accepted.
+        Writes every point to disk as it is accepted (and numbers branches and labels).
     progress : bool
-        Show a progress bar per branch.
+        Show a progress bar per branch (:class:`~rodbvp.continuation.observers.ProgressBar`).
     ids : iterator of int, optional
         Where branch numbers come from (shared with the engines of switched formulations);
         by default the writer's, else 1, 2, ...
+    observers : sequence of Observer, optional
+        Told of every point, special point, warning and branch end
+        (:mod:`rodbvp.continuation.observers`).
     """
 
     def __init__(self, problem: BoundaryValueProblem, parameter: str,
                  settings: ContinuationSettings | None = None, writer: BranchWriter | None = None,
-                 progress: bool = False, ids: Iterator[int] | None = None) -> None:
+                 progress: bool = False, ids: Iterator[int] | None = None,
+                 observers: Sequence[Observer] = ()) -> None:
         if parameter not in problem.held_parameters:
             held = ", ".join(repr(p) for p in problem.held_parameters)
             why = " (it is solved for)" if parameter in problem.unknowns else ""
@@ -95,10 +100,16 @@ class Continuation:
         self.settings = settings or ContinuationSettings()
         self.extended = continuation_problem(problem, parameter)
         self.writer = writer
-        self.progress = progress
         if ids is None:
             ids = writer.branch_ids() if writer is not None else itertools.count(1)
         self.ids = ids
+        self.observers = list(observers)
+        if progress and not any(isinstance(o, ProgressBar) for o in self.observers):
+            self.observers.append(ProgressBar(self.settings.max_steps))
+
+    @property
+    def _watchers(self) -> list[Observer]:
+        return ([self.writer] if self.writer is not None else []) + self.observers
 
     # -- points ----------------------------------------------------------------
     def analyse(self, solution: Solution, previous_tangent: np.ndarray | None, scales: BranchScales,
@@ -168,6 +179,8 @@ class Continuation:
         branch = Branch(next(self.ids) if branch_id is None else branch_id, self.parameter, scales, origin=origin,
                         reference=reference)
         first = self.analyse(start, initial_tangent, scales, orientation=direction)
+        for watcher in self._watchers:
+            watcher.started(branch)
         if initial_tangent is not None:
             first.tangent = initial_tangent / np.linalg.norm(initial_tangent)
         self._record(branch, self._labelled(first, "EP"), 0)
@@ -190,6 +203,8 @@ class Continuation:
         branch = Branch(branch_id, self.parameter, scales, offset=int(rows["point"].iloc[-1]) + 1)
         current = self.analyse(last, hint, scales)
         current.ds = float(rows["ds"].iloc[-1])
+        for watcher in self._watchers:
+            watcher.started(branch)
         return self._continue(branch, current, step=int(rows["step"].iloc[-1]), switched=False)
 
     def check_stored(self, data: dict, folder) -> None:
@@ -221,7 +236,6 @@ class Continuation:
         ds = current.ds or s.ds
         last_step = step + s.max_steps
         bound, stops = self._limits()
-        bar = _progress(s.max_steps, f"branch {branch.id}") if self.progress else None
         try:
             while step < last_step:
                 # 1-3: predict, correct, reject and halve, analyse
@@ -260,19 +274,14 @@ class Continuation:
                 # 7: record, grow
                 self._record(branch, new, step)
                 current = new
-                if bar is not None:
-                    bar.update(1)
-                    bar.set_postfix({self.parameter: f"{current.parameter:.6g}", "ds": f"{ds:.3g}"})
                 if new.solution.niter <= s.easy_iterations:
                     ds = min(ds * s.grow, s.ds_max)
             else:
                 self._end(branch, Stop.MAX_STEPS, f"max_steps = {s.max_steps} at {self.parameter} = "
                                                   f"{current.parameter:.10g}", step)
         finally:
-            if bar is not None:
-                bar.close()
-            if self.writer is not None:
-                self.writer.close()
+            for watcher in self._watchers:
+                watcher.finished(branch)
         return branch
 
     def _step(self, current: Point, ds: float, scales: BranchScales) -> tuple[Point | None, str]:
@@ -333,8 +342,8 @@ class Continuation:
         if end is not None:
             self._record(branch, self._labelled(end, "EP"), step)
         else:
-            branch.warnings.append(f"the end at {self.parameter} = {edge:g} was not located "
-                                   f"({finding.special.message}); the branch ends at its last point")
+            self._warn(branch, f"the end at {self.parameter} = {edge:g} was not located "
+                               f"({finding.special.message}); the branch ends at its last point")
             self._mark_endpoint(branch, step)
         branch.stop, branch.stop_detail = stop
 
@@ -357,19 +366,23 @@ class Continuation:
             self._record(branch, point, step)
             return
         branch.special.append(special)
-        branch.warnings.append(f"{special.kind} between {self.parameter} = {special.bracket[0]:.10g} and "
-                               f"{special.bracket[1]:.10g} {special.message}")
-        if self.writer is not None:
-            self.writer.mark(self._special_row(branch, special, step))
+        self._warn(branch, f"{special.kind} between {self.parameter} = {special.bracket[0]:.10g} and "
+                           f"{special.bracket[1]:.10g} {special.message}")
+        row = self._special_row(branch, special, step)
+        for watcher in self._watchers:
+            watcher.special(branch, special, row)
+
+    def _warn(self, branch: Branch, message: str) -> None:
+        branch.warnings.append(message)
+        for watcher in self._watchers:
+            watcher.warning(branch, message)
 
     def _record(self, branch: Branch, point: Point, step: int) -> None:
         branch.points.append(point)
         row = table_row(branch, point, step, branch.offset + len(branch.points) - 1, self.problem)
         branch.rows.append(row)
-        if self.writer is not None:
-            sol = point.solution
-            self.writer.write(row, sol.t, sol.y, sol.p, self.extended.parameter_names, self.extended.unknowns,
-                              self.extended.equations.layout.names)
+        for watcher in self._watchers:
+            watcher.point(branch, point, row)
 
     def _special_row(self, branch: Branch, special: SpecialPoint, step: int) -> dict:
         """A special_points.csv row for a special point that has no solution (not located or
@@ -384,11 +397,5 @@ class Continuation:
         point = self._labelled(branch.points[-1], "EP")
         row = table_row(branch, point, step, branch.offset + len(branch.points) - 1, self.problem)
         branch.rows[-1] = row
-        if self.writer is not None:
-            self.writer.mark(row)
-
-
-def _progress(total: int, description: str):
-    from tqdm.auto import tqdm
-
-    return tqdm(total=total, desc=description, leave=False)
+        for watcher in self._watchers:
+            watcher.marked(branch, point, row)

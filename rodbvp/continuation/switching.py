@@ -69,7 +69,7 @@ def switch(engine, branch: Branch, point: Point, senses: Sequence[float] = (1.0,
 
     settings = engine.settings if settings is None else settings
     other = Continuation(problem if problem is not None else engine.problem, engine.parameter, settings,
-                         engine.writer, engine.progress, ids=engine.ids)
+                         engine.writer, ids=engine.ids, observers=engine.observers)
     start = Solution(other.extended, point.solution.t, point.solution.y, point.solution.p,
                      diagnostics=point.solution.diagnostics)
     scales = branch.scales
