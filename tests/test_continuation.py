@@ -150,22 +150,27 @@ def test_branch_is_a_data_frame_like_its_table(tmp_path):
     assert len(without_disk.run(without_disk.start_point(guess)).frame) == len(frame)
 
 
-def test_interrupted_branch_resumes(tmp_path):
+@pytest.mark.parametrize("interrupt_after", [3, 6, 11])
+def test_interrupted_branch_resumes(tmp_path, interrupt_after):
+    """A branch stopped after some steps and resumed writes exactly the tables of an
+    uninterrupted run: no row twice, none lost, the BPs and the step sizes as they were."""
     problem, guess = elastica_pinned(1.0, nodes=101)
-    first = Continuation(problem, "P", ContinuationSettings(ds=1.0, ds_max=5.0, max_steps=6,
-                                                            bounds=(0.0, 50.0)), BranchWriter(tmp_path))
+
+    def settings(steps):
+        return ContinuationSettings(ds=1.0, ds_max=5.0, max_steps=steps, bounds=(0.0, 50.0))
+
+    whole = Continuation(problem, "P", settings(40), BranchWriter(tmp_path / "whole"))
+    whole.run(whole.start_point(guess))
+    first = Continuation(problem, "P", settings(interrupt_after), BranchWriter(tmp_path / "cut"))
     first.run(first.start_point(guess))
-    stored = read_points(tmp_path)
-    again = Continuation(problem, "P", ContinuationSettings(ds=1.0, ds_max=5.0, max_steps=30,
-                                                            bounds=(0.0, 50.0)), BranchWriter(tmp_path))
-    branch = again.resume(tmp_path)
-    points = read_points(tmp_path)
-    assert len(points) > len(stored)
+    again = Continuation(problem, "P", settings(40), BranchWriter(tmp_path / "cut"))
+    branch = again.resume(tmp_path / "cut")
+    for name in ("points.csv", "special_points.csv"):
+        assert (tmp_path / "cut" / name).read_text() == (tmp_path / "whole" / name).read_text(), name
+    points = read_points(tmp_path / "cut")
     assert list(points["point"]) == list(range(len(points)))
-    assert points["value"].iloc[-1] == pytest.approx(50.0)
-    np.testing.assert_allclose(_bps(tmp_path)[:2], np.pi ** 2 * np.array([1, 4]), rtol=LOCATION_RTOL)
-    labels = read_special_points(tmp_path)["label"]
-    assert labels.is_unique
+    np.testing.assert_allclose(_bps(tmp_path / "cut")[:2], np.pi ** 2 * np.array([1, 4]), rtol=LOCATION_RTOL)
+    assert read_special_points(tmp_path / "cut")["label"].is_unique
     assert branch.stop is Stop.BOUND and "P reached the bound 50" in branch.stop_reason
 
 

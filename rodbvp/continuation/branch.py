@@ -61,6 +61,10 @@ class BranchWriter(Observer):
     def solution_path(self, branch: int, point: int) -> Path:
         return self.folder / "solutions" / f"b{branch}_p{point}.npz"
 
+    def branch_path(self, branch: int) -> Path:
+        """What continuing a branch needs besides its points: its scales and amplitude reference."""
+        return self.folder / "solutions" / f"b{branch}_branch.npz"
+
     def branch_ids(self):
         """Branch numbers after the highest one already in the folder: 1, 2, ... for a new one."""
         start = 1
@@ -80,7 +84,7 @@ class BranchWriter(Observer):
             self.columns = list(BASE_COLUMNS) + [k for k in row if k not in BASE_COLUMNS]
         new = not path.exists() or path.stat().st_size == 0
         with path.open("a", newline="") as handle:
-            writer = csv.DictWriter(handle, fieldnames=self.columns, extrasaction="ignore")
+            writer = csv.DictWriter(handle, fieldnames=self.columns, extrasaction="ignore", lineterminator="\n")
             if new:
                 writer.writeheader()
             writer.writerow(row)
@@ -102,7 +106,44 @@ class BranchWriter(Observer):
         """A labelled row for special_points.csv only (a point already in points.csv)."""
         self._append(self.special_path, row)
 
+    def truncate(self, branch: int, last_point: int, last_step: int) -> None:
+        """Drop what branch ``branch`` wrote after its point ``last_point`` (step ``last_step``):
+        later rows of points.csv and special_points.csv and their solutions -- the state of the
+        tables just after that point was accepted, from which a resumed run writes them again.
+        The kept lines are kept byte for byte."""
+        for path in (self.points_path, self.special_path):
+            if not path.exists():
+                continue
+            lines = path.read_text().splitlines(keepends=True)
+            header = next(csv.reader(lines[:1]))
+            index = {name: header.index(name) for name in ("branch", "point", "step")}
+            kept = lines[:1]
+            for line in lines[1:]:
+                fields = next(csv.reader([line]))
+                point = fields[index["point"]]
+                later = fields[index["branch"]] == str(branch) and (
+                    (point != "" and int(point) > last_point)
+                    or (point == "" and int(fields[index["step"]]) > last_step)
+                    # the EP mark of a branch that ran out of steps: it goes on now
+                    or (path == self.special_path and point == str(last_point) and last_point > 0
+                        and fields[header.index("type")] == "EP"))
+                if not later:
+                    kept.append(line)
+            path.write_text("".join(kept))
+        for stored in (self.folder / "solutions").glob(f"b{branch}_p*.npz"):
+            if int(stored.stem.split("_p")[1]) > last_point:
+                stored.unlink()
+        self._next_label = 1 + max([0] + [int(v) for path in (self.points_path, self.special_path)
+                                          if path.exists() and path.stat().st_size
+                                          for v in pd.read_csv(path, usecols=["label"])["label"].dropna()])
+
     # -- the observer interface ------------------------------------------------------
+    def started(self, branch) -> None:
+        scales = branch.scales
+        np.savez(self.branch_path(branch.id), weights=scales.weights, base_nodes=scales.base_nodes,
+                 reference=np.zeros((0, 0)) if branch.reference is None else branch.reference,
+                 origin=np.array(branch.origin if branch.origin else (), dtype=np.int64))
+
     def point(self, branch, point, row: dict) -> None:
         problem = point.solution.problem
         self.write(row, point.solution.t, point.solution.y, point.solution.p, problem.parameter_names,
@@ -139,6 +180,16 @@ def read_special_points(folder: Path | str) -> pd.DataFrame:
     if not path.exists():
         return pd.DataFrame(columns=list(BASE_COLUMNS))
     return pd.read_csv(path, keep_default_na=False, dtype={"type": str})
+
+
+def load_branch(folder: Path | str, branch: int) -> dict | None:
+    """The scales, amplitude reference and origin stored for a branch (None for folders
+    written before they were stored)."""
+    path = Path(folder) / "solutions" / f"b{branch}_branch.npz"
+    if not path.exists():
+        return None
+    data = np.load(path)
+    return {key: data[key] for key in data.files}
 
 
 def load_solution(folder: Path | str, branch: int, point: int) -> dict:

@@ -39,7 +39,7 @@ from rodbvp.bvp.problem import BoundaryValueProblem
 from rodbvp.bvp.solve import Solution, solve
 from rodbvp.continuation.analysis import analyse
 from rodbvp.continuation.arclength import continuation_problem, point_vector
-from rodbvp.continuation.branch import BranchWriter, load_solution, read_points
+from rodbvp.continuation.branch import BranchWriter, load_branch, load_solution, read_points
 from rodbvp.continuation.events import Bound, BranchPoint, DoubleKernel, Finding, Fold, user_events
 from rodbvp.continuation.measures import table_row
 from rodbvp.continuation.observers import Observer, ProgressBar
@@ -187,25 +187,61 @@ class Continuation:
         return self._continue(branch, first, step=0, switched=initial_tangent is not None)
 
     def resume(self, folder, branch_id: int | None = None) -> Branch:
-        """Restart the last (or the given) branch stored in ``folder`` from its last point,
-        in the direction it was going, appending to the same tables."""
+        """Continue the last (or the given) branch stored in ``folder`` as if it had not stopped.
+
+        The branch restarts from its last regular point: what was written after it (special
+        points located on the next segment) is dropped and written again, so no row is
+        duplicated; the two last points are re-analysed from their stored solutions, the step
+        size is the one the engine would have taken next, and the scales and amplitude reference
+        are the stored ones -- so the continued tables equal an uninterrupted run's.
+
+        Raises
+        ------
+        ContinuationError
+            When the branch has fewer than two points to continue from (restart it instead),
+            or its solutions do not fit this problem.
+        """
+        writer = self.writer if self.writer is not None else BranchWriter(folder)
         rows = read_points(folder)
         branch_id = int(rows["branch"].max()) if branch_id is None else branch_id
-        rows = rows[rows["branch"] == branch_id].sort_values("point")
-        if len(rows) < 2:
-            raise ContinuationError(f"branch {branch_id} in {folder} has fewer than two points to resume from")
-        stored = [load_solution(folder, branch_id, int(i)) for i in (rows["point"].iloc[0],
-                                                                      rows["point"].iloc[-2], rows["point"].iloc[-1])]
-        self.check_stored(stored[0], folder)
-        first, before, last = (Solution(self.extended, d["t"], d["y"], d["p"]) for d in stored)
-        scales = BranchScales.of(first)
-        hint = scales.scaled(point_vector(last.y, last.p) - point_vector(before.y, before.p))
-        branch = Branch(branch_id, self.parameter, scales, offset=int(rows["point"].iloc[-1]) + 1)
-        current = self.analyse(last, hint, scales)
-        current.ds = float(rows["ds"].iloc[-1])
+        rows = rows[rows["branch"] == branch_id].sort_values("point").reset_index(drop=True)
+        regular = rows.index[(rows["type"] == "") | (rows["point"] == 0)]
+        if len(regular) == 0 or regular[-1] < 1:
+            raise ContinuationError(f"branch {branch_id} in {folder} has fewer than two points to continue "
+                                    "from; start it again")
+        last_index = int(regular[-1])
+        last_row, before_row = rows.iloc[last_index], rows.iloc[last_index - 1]
+        writer.truncate(branch_id, int(last_row["point"]), int(last_row["step"]))
+        stored = {int(r["point"]): load_solution(folder, branch_id, int(r["point"])) for r in (before_row, last_row)}
+        self.check_stored(next(iter(stored.values())), folder)
+        before, last = (Solution(self.extended, d["t"], d["y"], d["p"]) for d in stored.values())
+        meta = load_branch(folder, branch_id)
+        if meta is not None:
+            scales = BranchScales(meta["weights"], int(meta["base_nodes"]))
+            reference = meta["reference"] if meta["reference"].size else None
+            origin = tuple(int(v) for v in meta["origin"]) or None
+        else:
+            first = load_solution(folder, branch_id, int(rows["point"].iloc[0]))
+            scales, reference, origin = BranchScales.of(Solution(self.extended, first["t"], first["y"], first["p"])), \
+                None, None
+        secant = scales.scaled(point_vector(last.y, last.p) - point_vector(before.y, before.p))
+        before_point = self.analyse(before, secant, scales)
+        current = self.analyse(last, secant, scales)
+        before_point.ds, current.ds = float(before_row["ds"] or 0.0), float(last_row["ds"])
+        for point, row in ((before_point, before_row), (current, last_row)):
+            point.type = row["type"]
+            point.label = int(row["label"]) if row["type"] else None
+            point.kernel_dimension = int(row.get("kernel_dimension", 0) or 0)
+        branch = Branch(branch_id, self.parameter, scales, [before_point, current], origin=origin,
+                        offset=int(before_row["point"]), reference=reference,
+                        rows=[before_row.to_dict(), last_row.to_dict()])
+        ds = current.ds
+        if int(last_row.get("niter", self.settings.easy_iterations + 1)) <= self.settings.easy_iterations:
+            ds = min(ds * self.settings.grow, self.settings.ds_max)  # as the step loop would have
+        current.ds = ds
         for watcher in self._watchers:
             watcher.started(branch)
-        return self._continue(branch, current, step=int(rows["step"].iloc[-1]), switched=False)
+        return self._continue(branch, current, step=int(last_row["step"]), switched=False)
 
     def check_stored(self, data: dict, folder) -> None:
         """Refuse a stored solution whose states do not fit this problem's layout (a run
