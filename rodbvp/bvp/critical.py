@@ -43,7 +43,7 @@ class CriticalPoint:
     value: float
     smallest: float
     kernel_dimension: int
-    kind: str  # "simple" (sign change) or "double" (minimum of sigma_min)
+    kind: str  # "simple" (sign change), "double" (minimum of sigma_min) or "unconfirmed"
 
 
 def locate_critical(linearization_at: Callable[[float], Linearization], lower: float, upper: float,
@@ -138,7 +138,8 @@ def critical_points_along(problem: BoundaryValueProblem, parameter: str, values:
     between neighbours, the double ones at V-shaped dips of sigma_min without a sign change
     (a minimum below DIP_DEPTH of its larger neighbour, the screen of
     :class:`rodbvp.continuation.events.DoubleKernel`), each located and confirmed by
-    :func:`locate_critical`.  Dips that are not zeros are dropped; grid points where the
+    :func:`locate_critical`.  Dips that are not zeros are dropped; a sign change that is no
+    zero is kept with kernel_dimension 0 and kind "unconfirmed"; grid points where the
     problem is undefined are skipped.  Two critical points closer than the grid spacing can
     hide each other: choose the grid finer than their distance."""
     mesh = np.linspace(T_START, T_END, DEFAULT_MESH) if mesh is None else mesh
@@ -156,7 +157,13 @@ def critical_points_along(problem: BoundaryValueProblem, parameter: str, values:
         if a is None or b is None:
             continue
         if a.signed_smallest * b.signed_smallest < 0:
-            found.append(locate_critical(at, values[i], values[i + 1], kernel_dimension=1))
+            try:
+                found.append(locate_critical(at, values[i], values[i + 1], kernel_dimension=1))
+            except CriticalLocationError:
+                # a sign change without a zero (e.g. where the determinant's sign is ill-defined
+                # because the problem is singular all along): no critical point, but not dropped
+                found.append(CriticalPoint(0.5 * (values[i] + values[i + 1]), min(a.smallest, b.smallest), 0,
+                                           "unconfirmed"))
         elif 0 < i and lins[i - 1] is not None and _dip(lins[i - 1], a, b):
             try:
                 found.append(locate_critical(at, values[i - 1], values[i + 1], kernel_dimension=2))

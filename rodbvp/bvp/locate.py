@@ -27,6 +27,11 @@ CONFIRM_WIDENINGS = 4
 #: A Chebyshev point this close (relative to the interval) to a root of the interpolant sees the
 #: measure's noise there (:func:`chebyshev_roots`), and the next degree's points are used.
 CHEBYSHEV_GUARD = 1e-3
+#: A Chebyshev interpolant's root is trusted when dropping its two highest degrees moves it by
+#: less than this fraction of the interval (1e-10 of a continuation step keeps branch points
+#: two orders inside 1e-8 relative), and the interval is narrowed at most this many times.
+CHEBYSHEV_RTOL = 1e-10
+CHEBYSHEV_ZOOMS = 3
 #: A singular value at a located singular point vanishes when it is below this fraction of
 #: its values at the reference points around it (:func:`vanishing`).
 CONFIRM_RATIO = 1e-4
@@ -149,14 +154,36 @@ def gap_dimension(singular_values: np.ndarray, largest: int = 3) -> int:
 def chebyshev_roots(measure: Callable[[float], float], a: float, b: float, degree: int
                     ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """The roots in [a, b] of the interpolant of ``measure`` at the ``degree`` + 1 Chebyshev
-    points of [a, b], and those points and values: (roots, nodes, values).
+    points of an interval around them, and those points and values: (roots, nodes, values).
 
     For measures that cannot be evaluated accurately close to their roots (a corrector near a
     branch point carries round-off amplified like 1 / distance): the Chebyshev points keep
     their distance from a root, the interpolant of a function analytic on the interval
-    converges geometrically in the degree, and it carries the precision.  Should a point fall
-    within CHEBYSHEV_GUARD of the interval of a root, the points of the next degree are used.
+    converges geometrically in the degree, and it carries the precision.  The interpolant is
+    trusted when truncating it by two degrees moves its root by less than CHEBYSHEV_RTOL of
+    the interval; otherwise the interval shrinks to a quarter around the root (a function
+    with a nearby singularity, e.g. a helix problem near s3 = tau0) and the points are laid
+    again, at most CHEBYSHEV_ZOOMS times, as long as that shift keeps falling (the points of
+    a narrow interval come near the root, where the measure's noise grows); the fit with the
+    smallest shift is returned.  Should a point fall within CHEBYSHEV_GUARD of the
+    interval of a root, the points of the next degree are used.
     """
+    lower, upper = a, b
+    best = None
+    for zoom in range(CHEBYSHEV_ZOOMS + 1):
+        roots, nodes, values, shift = _chebyshev_fit(measure, lower, upper, degree)
+        if best is not None and shift >= best[3]:
+            break  # a narrower interval brings the points nearer the root's noise: no gain
+        best = (roots, nodes, values, shift)
+        if roots.size != 1 or shift <= CHEBYSHEV_RTOL * (upper - lower):
+            break
+        width = 0.25 * (upper - lower)
+        lower, upper = max(a, roots[0] - 0.5 * width), min(b, roots[0] + 0.5 * width)
+    return best[0], best[1], best[2]
+
+
+def _chebyshev_fit(measure, a: float, b: float, degree: int):
+    """(roots in [a, b], nodes, values, how far the root moves when two degrees are dropped)."""
     for order in (degree, degree + 1):
         k = np.arange(order + 1)
         nodes = 0.5 * (a + b) + 0.5 * (b - a) * np.cos(np.pi * (2 * k + 1) / (2 * (order + 1)))
@@ -164,12 +191,22 @@ def chebyshev_roots(measure: Callable[[float], float], a: float, b: float, degre
             values = np.array([measure(x) for x in nodes])
         except (RuntimeError, ValueError) as error:
             raise LocationError(f"the measure cannot be evaluated on [{a:.12g}, {b:.12g}]: {error}", (a, b)) from None
-        roots = np.polynomial.Chebyshev.fit(nodes, values, order, domain=[a, b]).roots()
-        roots = np.sort(roots[np.abs(roots.imag) <= CHEBYSHEV_GUARD * (b - a)].real)
-        roots = roots[(roots >= a) & (roots <= b)]
+        series = np.polynomial.Chebyshev.fit(nodes, values, order, domain=[a, b])
+        roots = _real_roots(series, a, b)
         if roots.size == 0 or np.abs(nodes[:, None] - roots[None, :]).min() > CHEBYSHEV_GUARD * (b - a):
-            return roots, nodes, values
-    return roots, nodes, values
+            break
+    shift = np.inf
+    if roots.size == 1:
+        coarse = _real_roots(series.truncate(order - 1), a, b)
+        if coarse.size:
+            shift = float(np.abs(coarse - roots[0]).min())
+    return roots, nodes, values, shift
+
+
+def _real_roots(series, a: float, b: float) -> np.ndarray:
+    roots = series.roots()
+    roots = np.sort(roots[np.abs(roots.imag) <= CHEBYSHEV_GUARD * (b - a)].real)
+    return roots[(roots >= a) & (roots <= b)]
 
 
 def lagrange_weights(xs: np.ndarray, x: float) -> np.ndarray:

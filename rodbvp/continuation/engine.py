@@ -275,7 +275,8 @@ class Continuation:
         try:
             while step < last_step:
                 # 1-3: predict, correct, reject and halve, analyse
-                new, rejection = self._step(current, ds, scales)
+                previous = branch.points[-2] if len(branch.points) >= 2 and branch.points[-1] is current else None
+                new, rejection = self._step(current, ds, scales, previous)
                 if new is None:
                     ds *= s.shrink
                     if ds < s.ds_min:
@@ -320,10 +321,12 @@ class Continuation:
                 watcher.finished(branch)
         return branch
 
-    def _step(self, current: Point, ds: float, scales: BranchScales) -> tuple[Point | None, str]:
+    def _step(self, current: Point, ds: float, scales: BranchScales,
+              previous: Point | None) -> tuple[Point | None, str]:
         """One predictor-corrector step: (the analysed new point, "") or (None, why not)."""
         s = self.settings
-        solution = correct(self.extended, current, current.tangent, ds, scales, s.tol, s.max_nodes)
+        solution = correct(self.extended, current, current.tangent, ds, scales, s.tol, s.max_nodes,
+                           previous=previous)
         if not solution.converged:
             return None, solution.failure
         new = self.analyse(solution, current.tangent, scales)

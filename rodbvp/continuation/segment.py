@@ -31,7 +31,7 @@ from rodbvp.continuation.analysis import analyse
 from rodbvp.continuation.arclength import ArclengthProblem
 from rodbvp.continuation.points import BranchScales, Point
 from rodbvp.continuation.settings import ContinuationSettings
-from rodbvp.continuation.step import correct
+from rodbvp.continuation.step import NEWTON_ROUNDOFF_TOL, correct
 
 #: Brent's tolerance in the arclength delta, relative to the segment's length.  On a frozen
 #: mesh the test functions are smooth in delta, so the root is resolved to this: 1e-9 ds
@@ -41,12 +41,6 @@ from rodbvp.continuation.step import correct
 #: number ~ |J| / d, and at d ~ 1e-11 its round-off (~1e-5 along the bifurcation mode) already
 #: fails the solution checks (seen on the helix of problem (a) at s3 = 2.3400554).
 LOCATE_RTOL = 1e-9
-#: Newton's tolerance for the correctors on a segment (the collocation residual and the end
-#: conditions): near a branch point a Newton iterate stopped at residual r lies ~ r / sigma off
-#: the branch along the bifurcation mode, and at a transcritical point that offset moves the
-#: test function at first order; stopping at round-off keeps it there (100 eps is the smallest
-#: tolerance solve_bvp accepts).
-SEGMENT_NEWTON_TOL = 100 * np.finfo(float).eps
 
 
 class Segment:
@@ -103,7 +97,7 @@ class Segment:
             s = self.settings
             solution = correct(self.extended, self.origin, self.origin.tangent, delta, self.scales,
                                s.location_tol, s.max_nodes, guess=self.predicted(delta),
-                               newton_tol=SEGMENT_NEWTON_TOL)
+                               newton_tol=NEWTON_ROUNDOFF_TOL)
             if not solution.converged:
                 raise RuntimeError(solution.failure)
             point = analyse(solution, self.scales, s.variational_steps, self.origin.tangent, events=s.events)

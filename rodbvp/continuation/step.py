@@ -24,6 +24,14 @@ from rodbvp.continuation.points import BranchScales, Point
 #: A corrector may grow the mesh by at most this factor before the step is rejected: one
 #: that needs many more nodes than its predictor has gone astray (the step was too long).
 MESH_GROWTH_LIMIT = 2
+#: Newton's tolerance of the polishing pass (collocation residual and end conditions; 100 eps
+#: is the smallest solve_bvp accepts).  solve_bvp stops Newton at residuals ~ tol, and near a
+#: branch point a corrector stopped at residual r lies ~ r / sigma off the branch along the
+#: bifurcation mode: at a transcritical point that moves the BP test at first order, enough to
+#: flip its sign at a point 0.006 from the root (problem (c) at alpha = pi/64, where every
+#: singular value is small).  Each accepted corrector is therefore polished on its own mesh to
+#: round-off: one more Newton pass, quadratically convergent from there.
+NEWTON_ROUNDOFF_TOL = 100 * np.finfo(float).eps
 #: Growth of the collocation residual when the mesh is halved (third order), and the
 #: fraction of the tolerance the coarsened residual may reach.
 COARSENING_GAIN = 8.0
@@ -55,33 +63,55 @@ def coarsened_mesh(solution: Solution, tol: float, base_nodes: int) -> np.ndarra
 
 
 def predict(point: Point, direction: np.ndarray, ds: float, scales: BranchScales,
-            mesh: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """(t, y, p) of u + ds W^-1 direction on ``mesh``, the states predicted by the
-    variational solution recorded at ``point``."""
+            mesh: np.ndarray, previous: Point | None = None) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """(t, y, p) on ``mesh`` of the step ds along the unit scaled ``direction`` from ``point``.
+
+    The tangent predictor u + ds W^-1 direction, its states from the variational solution
+    recorded at ``point``; with the ``previous`` point of the branch, plus the quadratic term
+    that makes the prediction pass through it too (u(-h) = u_previous, h its arclength behind
+    along the direction): the error drops from O(ds^2) to O(ds^3).  On a trivial branch that is
+    a polynomial of degree two in its parameter (a helix in its Frenet frame) the prediction
+    is exact, and near a branch point, where another branch passes within ~ds, a corrector
+    started that close stays on the branch it follows.
+    """
     sol = point.solution
     step = direction / scales.weights
     y = sol(mesh) + ds * point.linearization.perturbation(step, mesh)
     p = sol.p + ds * step[sol.y.shape[0]:]
+    if previous is not None:
+        behind = -float(direction @ scales.scaled(previous.u - point.u))
+        if behind > 0.0:
+            # u(-h) = u + (-h) t + h^2 a  =>  a = (u_previous - u + h t) / h^2
+            back = (previous.solution(mesh) - sol(mesh) + behind * point.linearization.perturbation(step, mesh))
+            y = y + (ds / behind) ** 2 * back
+            p = p + (ds / behind) ** 2 * (previous.solution.p - sol.p + behind * step[sol.y.shape[0]:])
     return mesh, y, p
 
 
 def correct(extended: BoundaryValueProblem, origin: Point, direction: np.ndarray, ds: float,
             scales: BranchScales, tol: float, max_nodes: int,
             guess: tuple[np.ndarray, np.ndarray, np.ndarray] | None = None,
-            newton_tol: float | None = None) -> Solution:
+            newton_tol: float | None = None, previous: Point | None = None) -> Solution:
     """The corrector from ``origin`` along the unit scaled ``direction`` at arclength ``ds``.
 
-    Without a ``guess`` the tangent predictor on the origin's mesh, coarsened where the
-    residual leaves room, which may grow by MESH_GROWTH_LIMIT; with one (t, y, p) the
-    collocation equations are solved on its mesh as it is (the fixed-mesh correctors of
-    special-point location), with Newton stopped at ``newton_tol``.
+    Without a ``guess`` the predictor of :func:`predict` (quadratic through ``previous`` when
+    given) on the origin's mesh, coarsened where the residual leaves room, which may grow by
+    MESH_GROWTH_LIMIT; with one (t, y, p) the collocation equations are solved on its mesh as
+    it is (the fixed-mesh correctors of special-point location), with Newton stopped at
+    ``newton_tol``.
     """
     fixed = guess is not None
     if guess is None:
-        guess = predict(origin, direction, ds, scales, coarsened_mesh(origin.solution, tol, scales.base_nodes))
+        mesh = coarsened_mesh(origin.solution, tol, scales.base_nodes)
+        guess = predict(origin, direction, ds, scales, mesh, previous)
     problem = ArclengthProblem(extended, origin.u, scales.weights * direction, ds)
     nodes = min(max_nodes, MESH_GROWTH_LIMIT * guess[0].size)
     solution = solve(problem, guess, tol=tol, max_nodes=nodes, fixed_mesh=fixed, newton_tol=newton_tol)
+    if solution.converged and not fixed:
+        polished = solve(problem, solution, tol=tol, fixed_mesh=True, newton_tol=NEWTON_ROUNDOFF_TOL)
+        if polished.converged:
+            polished.niter = solution.niter  # the step control reads the corrector's effort
+            solution = polished
     solution.problem = extended
     return solution
 

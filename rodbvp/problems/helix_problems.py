@@ -206,7 +206,24 @@ def _untwisted_end_frame(helix: Helix, length: float) -> np.ndarray:
     return quaternion_product(q_end, quaternion_about_z(np.array([-helix.torsion * length])))[:, 0]
 
 
+#: The frame helices need their end tangents off the plane normal to the axis, cos(alpha) above
+#: this: at alpha = pi/2 a pinned end's imposed rotation about the axis no longer controls the
+#: twist, and a clamped ring of length 2 pi rho0 can turn about its common end tangent.
+FRAME_MIN_COS_ALPHA = 1e-3
+
+
 def _frame_problem(helix: Helix, length: float | None, nodes: int, support: str):
+    if support == "clamped" and np.cos(helix.alpha) < FRAME_MIN_COS_ALPHA:
+        raise ProblemDefinitionError(
+            f"a clamped helix at alpha = {helix.alpha:.6g} of length 2 pi rho0 is a ring whose ends meet: turning "
+            "the whole ring about its common end tangent keeps every condition, so the problem is singular at "
+            "every twist; use twisted_ring (which fixes that rotation by a phase condition) or alpha < pi/2")
+    if support == "pinned" and np.cos(helix.alpha) < FRAME_MIN_COS_ALPHA:
+        raise ProblemDefinitionError(
+            f"a pinned helix at alpha = {helix.alpha:.6g} has its end tangents (nearly) normal to its axis, so "
+            "turning an end about its tangent does not turn it about the axis: the imposed rotation about the "
+            "axis no longer controls the twist and the problem is singular at every twist; use alpha < pi/2 "
+            "(or clamped_helix)")
     length, helix = _phased(helix, length)
     layout = _frenet_layout(helix, frame=True)
     equations = RodEquations(helix.energy_model(), layout)
