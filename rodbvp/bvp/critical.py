@@ -30,6 +30,10 @@ BRACKET_SAMPLES = 9
 #: Mesh of the trivial solutions linearised by :func:`critical_points_along` (they are exact on
 #: any mesh in the layouts that fit their symmetry; the linearisation has its own fine grid).
 DEFAULT_MESH = 41
+#: Runge-Kutta steps of the scan in :func:`critical_points_along`: it needs the sign of the
+#: determinant and the dips of sigma_min only; 400 steps leave the exponent error
+#: (h |QL|)^4 / 5! < 1e-6 for |QL| <= 25 (modes up to QL/2 = 10.9 of the helix tables).
+SCAN_STEPS = 400
 
 
 class CriticalLocationError(ValueError):
@@ -132,7 +136,8 @@ def trivial_linearization(problem: BoundaryValueProblem, parameter: str, mesh: n
 
 
 def critical_points_along(problem: BoundaryValueProblem, parameter: str, values: np.ndarray,
-                          mesh: np.ndarray | None = None, steps: int = DEFAULT_STEPS) -> list[CriticalPoint]:
+                          mesh: np.ndarray | None = None, steps: int = DEFAULT_STEPS,
+                          scan_steps: int = SCAN_STEPS) -> list[CriticalPoint]:
     """Every critical point of the linearised problem about the trivial branch over the grid
     ``values`` of ``parameter``: the simple ones where sign(det M) sigma_min changes sign
     between neighbours, the double ones at V-shaped dips of sigma_min without a sign change
@@ -141,14 +146,17 @@ def critical_points_along(problem: BoundaryValueProblem, parameter: str, values:
     :func:`locate_critical`.  Dips that are not zeros are dropped; a sign change that is no
     zero is kept with kernel_dimension 0 and kind "unconfirmed"; grid points where the
     problem is undefined are skipped.  Two critical points closer than the grid spacing can
-    hide each other: choose the grid finer than their distance."""
+    hide each other: choose the grid finer than their distance.  The grid is scanned with
+    ``scan_steps`` Runge-Kutta steps (a sign and a dip need no more), the points located with
+    ``steps``."""
     mesh = np.linspace(T_START, T_END, DEFAULT_MESH) if mesh is None else mesh
     at = trivial_linearization(problem, parameter, mesh, steps)
+    scan = trivial_linearization(problem, parameter, mesh, min(scan_steps, steps))
     values = np.asarray(values, dtype=float)
     lins: list[Linearization | None] = []
     for value in values:
         try:
-            lins.append(at(value))
+            lins.append(scan(value))
         except (ValueError, np.linalg.LinAlgError):
             lins.append(None)
     found: list[CriticalPoint] = []

@@ -28,9 +28,9 @@ CONFIRM_WIDENINGS = 4
 #: measure's noise there (:func:`chebyshev_roots`), and the next degree's points are used.
 CHEBYSHEV_GUARD = 1e-3
 #: A Chebyshev interpolant's root is trusted when dropping its two highest degrees moves it by
-#: less than this fraction of the interval (1e-10 of a continuation step keeps branch points
-#: two orders inside 1e-8 relative), and the interval is narrowed at most this many times.
-CHEBYSHEV_RTOL = 1e-10
+#: less than this fraction of the interval (2e-9 of a continuation step of <= 0.5 keeps branch
+#: points an order inside 1e-8 relative), and the interval is narrowed at most this many times.
+CHEBYSHEV_RTOL = 2e-9
 CHEBYSHEV_ZOOMS = 3
 #: A singular value at a located singular point vanishes when it is below this fraction of
 #: its values at the reference points around it (:func:`vanishing`).

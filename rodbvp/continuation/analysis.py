@@ -37,11 +37,12 @@ def oriented(vector: np.ndarray, previous: np.ndarray | None, orientation: float
 
 def analyse(solution: Solution, scales: BranchScales, variational_steps: int,
             previous_tangent: np.ndarray | None = None, orientation: float = 1.0,
-            events: Mapping[str, Callable[[Solution], float]] | None = None) -> Point:
+            events: Mapping[str, Callable[[Solution], float]] | None = None, record: bool = True) -> Point:
     """The :class:`Point` of a solution of the extended problem: tangent (oriented along
-    ``previous_tangent``, or by ``orientation`` without one), test functions, events, and the
-    recorded variational solution (the predictor's perturbation)."""
-    lin = linearize(solution, steps=variational_steps, record=True)
+    ``previous_tangent``, or by ``orientation`` without one), test functions, events, and (with
+    ``record``) the recorded variational solution (the predictor's perturbation; the trials
+    that locate a special point need only the test functions)."""
+    lin = linearize(solution, steps=variational_steps, record=record)
     scaled = lin.matrix / scales.weights
     _, _, vt = np.linalg.svd(scaled)
     tangent = oriented(vt[-1], previous_tangent, orientation)

@@ -75,7 +75,7 @@ def _root(kind: str, segment: Segment, previous: Point, new: Point, measure: Cal
     try:
         found = root_on(lambda delta: measure(segment.at(delta)), 0.0, segment.length, segment.xtol,
                         fa=measure(previous), fb=measure(new))
-        point = segment.at(found.x)
+        point = segment.located(found.x)
     except (LocationError, RuntimeError) as error:
         return _bracketed(kind, previous, new, error, event)
     point.ds = found.x
@@ -157,7 +157,7 @@ class DoubleKernel:
         try:
             found = minimum_on(lambda delta: segment.at(delta).sigma_min, 0.0, segment.length,
                                MINIMUM_SAMPLES, segment.xtol)
-            point = segment.at(found.x)
+            point = segment.located(found.x)
         except (LocationError, RuntimeError) as error:
             return [_bracketed(self.kind, before, new, error)]
         point.ds = found.x

@@ -91,7 +91,8 @@ class Segment:
         return t, y, p
 
     def at(self, delta: float) -> Point:
-        """The analysed point at arclength ``delta``; RuntimeError when its corrector fails."""
+        """The analysed point at arclength ``delta`` (test functions only, no variational
+        solution); RuntimeError when its corrector fails."""
         delta = float(delta)
         if delta not in self._cache:
             s = self.settings
@@ -100,10 +101,22 @@ class Segment:
                                newton_tol=NEWTON_ROUNDOFF_TOL)
             if not solution.converged:
                 raise RuntimeError(solution.failure)
-            point = analyse(solution, self.scales, s.variational_steps, self.origin.tangent, events=s.events)
+            point = analyse(solution, self.scales, s.variational_steps, self.origin.tangent, events=s.events,
+                            record=False)
             point.ds = delta
             self._cache[delta] = point
         return self._cache[delta]
+
+    def located(self, delta: float) -> Point:
+        """The point at ``delta`` analysed in full (with its variational solution, as an accepted
+        point has it: a located special point is a point of the branch)."""
+        trial = self.at(delta)
+        if trial.linearization is not None and trial.linearization.history is not None:
+            return trial
+        point = analyse(trial.solution, self.scales, self.settings.variational_steps, self.origin.tangent,
+                        events=self.settings.events)
+        point.ds = float(delta)
+        return point
 
     def interpolated(self, deltas: np.ndarray, delta: float) -> Point:
         """The point at ``delta`` interpolated (polynomially in delta) from the correctors at

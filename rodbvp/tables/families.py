@@ -37,7 +37,6 @@ from rodbvp.bvp.problem import T_END, T_START, BoundaryValueProblem
 from rodbvp.bvp.solve import solution_from_states
 from rodbvp.continuation import Continuation, ContinuationSettings
 from rodbvp.continuation.points import Point
-from rodbvp.continuation.settings import CONTINUATION_VARIATIONAL_STEPS
 from rodbvp.exact.helix import Helix
 from rodbvp.exact.predictions import tan_roots
 from rodbvp.problems.helix_problems import FORCE_AXIS_MARGIN, clamped_helix, force_axis_problem, pinned_helix
@@ -54,15 +53,22 @@ SUPPORTS = ("clamped", "pinned")
 WAVENUMBER_RTOL = 1e-6
 #: A null mode is odd (even) when its even (odd) part is below this fraction of it.
 PARITY_RTOL = 1e-4
-#: Grid spacing in s3 of the linearised scans, relative to 1/rho0 (critical twists of the
-#: modes tabulated lie >= 0.1/rho0 apart; two closer than a grid cell could hide each other).
-SCAN_SPACING = 0.02
+#: Grid spacing in s3 of the linearised scans, relative to 1/rho0 (critical twists of one
+#: problem's modes tabulated lie >= 0.2/rho0 apart; two closer than a grid cell could hide
+#: each other).
+SCAN_SPACING = 0.05
+#: Runge-Kutta steps of the variational solutions of the tables' continuations and scans: the
+#: exponents reach |QL| ~ 25 for the modes tabulated, so 1000 steps leave (h |QL|)^4 / 5! ~ 3e-9,
+#: three orders inside the tables' 1e-6.
+VARIATIONAL_STEPS = 1000
 #: Step control of the continuations along the helix branch (scaled arclength), which stay on
 #: it: near a transcritical branch point the other branch crosses at an angle that, in the
 #: scaled coordinates, can be tiny (its mode lives in the small curvature rows), so a long step
 #: can land on it unseen by the jump check (seen for problem (c) at alpha = pi/64 with steps of
-#: 0.5); the distance from the exact helix sees it, and shorter steps make it rare.
-CONTINUATION = dict(ds=0.1, ds_max=0.25, max_steps=400, stay_on_trivial=True)
+#: 0.5 and the tangent predictor); the distance from the exact helix sees it, and the quadratic
+#: predictor (exact on the helix branch) makes it rare.
+CONTINUATION = dict(ds=0.1, ds_max=0.4, max_steps=400, stay_on_trivial=True,
+                    variational_steps=VARIATIONAL_STEPS)
 
 
 @dataclass(frozen=True)
@@ -264,7 +270,7 @@ def critical_twists_of(name: str, alpha: float, side: float = 1.0, radius: float
     count = int((upper - lower) / (SCAN_SPACING / radius * to_parameter)) + 2
     values = np.linspace(lower, upper, count)
     mesh = np.linspace(T_START, T_END, 41)
-    for critical in critical_points_along(problem, parameter, values, mesh, CONTINUATION_VARIATIONAL_STEPS):
+    for critical in critical_points_along(problem, parameter, values, mesh, VARIATIONAL_STEPS):
         if critical.kind == "unconfirmed":
             run.warnings.append(f"linearized: a sign change of the BP test near {critical.value:.10g} without a zero")
             continue
@@ -281,4 +287,4 @@ def _recorded(problem: BoundaryValueProblem, parameter: str, value: float, mesh:
     trivial = problem.trivial(held.parameters)
     unknowns = np.array([trivial.unknowns[n] for n in problem.unknowns])
     return linearize(solution_from_states(held, mesh, trivial.states(mesh), unknowns),
-                     steps=CONTINUATION_VARIATIONAL_STEPS, record=True)
+                     steps=VARIATIONAL_STEPS, record=True)
