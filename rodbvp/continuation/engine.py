@@ -297,9 +297,18 @@ class Continuation:
                 # 5: special points on the segment (a switched branch's first segment starts at
                 # the singular BP itself, where the test functions are not defined)
                 before = branch.points[-2] if len(branch.points) >= 2 else None
+                terminal = None
                 if not (switched and len(branch.points) == 1):
                     for finding in self._special_points(branch, before, current, new, length):
                         self._record_finding(branch, finding, step)
+                        if finding.point is not None and finding.special.event in s.terminal_events:
+                            terminal = finding
+                            break
+                if terminal is not None:
+                    branch.stop = Stop.EVENT
+                    branch.stop_detail = (f"{terminal.special.event} at {self.parameter} = "
+                                          f"{terminal.special.value:.10g}")
+                    break
                 # 6: stops
                 if edge is not None:
                     self._stop_at(branch, new if end.point is not None else None, stops[edge], step, edge, end)

@@ -101,6 +101,7 @@ class Stop(Enum):
     MAX_STEPS = "max_steps reached"
     DS_MIN = "the step size fell below ds_min"
     CONDITION = "a stop condition holds"
+    EVENT = "a terminal event was reached"
 
 
 @dataclass(frozen=True)

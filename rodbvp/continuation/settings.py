@@ -66,6 +66,9 @@ class ContinuationSettings:
     variational_steps: int = CONTINUATION_VARIATIONAL_STEPS
     #: user events: name -> scalar measure of a solution; zeros are labelled UZ
     events: Mapping[str, Callable[[Solution], float]] = field(default_factory=dict)
+    #: names of user events whose located zero ends the branch (e.g. a self-contact,
+    #: :class:`~rodbvp.continuation.contact.SelfContact`)
+    terminal_events: Sequence[str] = ()
     #: user stop predicates: a point for which one returns True ends the branch (EP)
     stop_when: Sequence[Callable[[Solution], bool]] = ()
 
@@ -92,6 +95,9 @@ class ContinuationSettings:
                 or not bounds[0] < bounds[1]:
             raise SettingsError(f"bounds must be (lower, upper) with lower < upper, got {self.bounds!r}")
         object.__setattr__(self, "bounds", (float(bounds[0]), float(bounds[1])))
+        unknown = [name for name in self.terminal_events if name not in self.events]
+        if unknown:
+            raise SettingsError(f"terminal_events {unknown} are not among the events {sorted(self.events)}")
 
     @property
     def location_tol(self) -> float:
