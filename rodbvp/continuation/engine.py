@@ -117,7 +117,7 @@ class Continuation:
         """The point of a solution of the extended problem (its tangent oriented along
         ``previous_tangent``, or by ``orientation`` without one), test functions and events."""
         return analyse(solution, scales, self.settings.variational_steps, previous_tangent, orientation,
-                       self.settings.events)
+                       self.settings.event_measures)
 
     def start_point(self, guess) -> Solution:
         """Solve the held problem at the start and return it as an extended solution."""
@@ -301,19 +301,20 @@ class Continuation:
                 if not (switched and len(branch.points) == 1):
                     for finding in self._special_points(branch, before, current, new, length):
                         self._record_finding(branch, finding, step)
-                        if finding.point is not None and finding.special.event in s.terminal_events:
+                        if finding.point is not None and (finding.special.event in s.terminal_event_names
+                                                          or finding.special.kind in s.stop_at):
                             terminal = finding
                             break
                 if terminal is not None:
-                    branch.stop = Stop.EVENT
-                    branch.stop_detail = (f"{terminal.special.event} at {self.parameter} = "
+                    branch.stop = Stop.EVENT if terminal.special.event else Stop.SPECIAL
+                    branch.stop_detail = (f"{terminal.special.event or terminal.special.kind} at {self.parameter} = "
                                           f"{terminal.special.value:.10g}")
                     break
                 # 6: stops
                 if edge is not None:
                     self._stop_at(branch, new if end.point is not None else None, stops[edge], step, edge, end)
                     break
-                if any(stop(new.solution) for stop in s.stop_when):
+                if any(stop(new.solution) for stop in s.stop_predicates):
                     self._record(branch, self._labelled(new, "EP"), step)
                     branch.stop = Stop.CONDITION
                     break
@@ -362,7 +363,7 @@ class Continuation:
             detectors.append(BranchPoint())
         if s.detect_double_kernels:
             detectors.append(DoubleKernel())
-        return detectors + user_events(s.events)
+        return detectors + user_events(s.event_measures)
 
     def _special_points(self, branch: Branch, before: Point | None, previous: Point, new: Point,
                         ds: float) -> list[Finding]:
@@ -379,6 +380,13 @@ class Continuation:
                     before.tangent @ branch.scales.scaled(new.u - before.u))
                 segments[from_before] = Segment(self.extended, branch.scales, self.settings, origin, new, length)
             findings += detector.locate(segments[from_before], before, previous, new)
+        if branch.origin is not None:
+            # a switched branch starts at its BP, where the bifurcated branch is tangent to the
+            # parameter level (a pitchfork) or nearly so, and its fold test vanishes: a special
+            # point within the requested first step of the BP is the BP's own, not a new one
+            start = branch.points[0].u
+            findings = [f for f in findings if f.point is None or np.linalg.norm(
+                branch.scales.scaled(f.point.u - start)) > self.settings.ds]
         reference = previous.tangent
         return sorted(findings, key=lambda f: float(reference @ branch.scales.scaled(
             (f.point.u if f.point is not None else new.u) - previous.u)))

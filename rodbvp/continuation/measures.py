@@ -5,7 +5,8 @@ continuation parameter, the loads of the solution (s3, f, j, nu, energy, L), eve
 the amplitude, the layout's own measures (:func:`layout_measures`), the test functions and the
 user events.
 
-The **amplitude** is the largest change of the material curvatures (kappa_1, kappa_2, kappa_3)
+The **displacement** is the largest distance of the centreline from the trivial solution's at
+the same parameters (a length).  The **amplitude** is the largest change of the material curvatures (kappa_1, kappa_2, kappa_3)
 along the rod: from the problem's trivial solution at the same parameters where the problem
 knows one (helix, straight rod, ring: 0 on the trivial branch, growing on a bifurcated one,
 continuous at the branch point), otherwise from the first point of the root branch (a
@@ -46,6 +47,24 @@ def amplitude(solution: Solution, problem: BoundaryValueProblem, reference: np.n
     return float(np.abs(core - reference).max())
 
 
+def displacement(solution: Solution, problem: BoundaryValueProblem) -> float:
+    """The largest distance of the centreline from the trivial solution's at the same
+    parameters (in length units; NaN where the problem knows no trivial branch or the layout
+    reconstructs no centreline): the geometric amplitude of a deformed helix, ring or rod."""
+    from rodbvp.continuation.contact import centreline
+
+    if problem.trivial is None:
+        return float("nan")
+    t = np.linspace(T_START, T_END, AMPLITUDE_POINTS)
+    trivial = problem.trivial(solution.parameters)
+    reference = Solution(solution.problem, t, trivial.states(t),
+                         np.array([trivial.unknowns.get(n, p) for n, p in zip(solution.problem.unknowns, solution.p)]))
+    try:
+        return float(np.linalg.norm(centreline(solution, t) - centreline(reference, t), axis=0).max())
+    except ValueError:
+        return float("nan")
+
+
 def layout_measures(layout: StateLayout) -> dict[str, Callable[[Solution], float]]:
     """The layout's own columns: the second end's position (frame), the end rotation and end
     position (planar), the range of the cylindrical radius (cylindrical)."""
@@ -80,7 +99,7 @@ def table_row(branch, point, step: int, index: int, problem: BoundaryValueProble
     return {"branch": branch.id, "point": index, "label": point.label or "", "type": point.type,
             "status": "located" if point.type else "", "step": step, "ds": point.ds,
             "parameter": branch.parameter, "value": point.parameter, **sol.loads(), **sol.parameters,
-            "amplitude": amplitude(sol, problem, branch.reference),
+            "amplitude": amplitude(sol, problem, branch.reference), "displacement": displacement(sol, problem),
             **{name: fn(sol) for name, fn in layout_measures(problem.equations.layout).items()},
             "bp_test": point.bp_test, "sigma_min": point.sigma_min, "lp_test": point.lp_test,
             "kernel_dimension": point.kernel_dimension, "niter": sol.niter, **point.events,

@@ -102,6 +102,7 @@ class Stop(Enum):
     DS_MIN = "the step size fell below ds_min"
     CONDITION = "a stop condition holds"
     EVENT = "a terminal event was reached"
+    SPECIAL = "a special point ends the branch"
 
 
 @dataclass(frozen=True)

@@ -101,7 +101,7 @@ class Segment:
                                newton_tol=NEWTON_ROUNDOFF_TOL)
             if not solution.converged:
                 raise RuntimeError(solution.failure)
-            point = analyse(solution, self.scales, s.variational_steps, self.origin.tangent, events=s.events,
+            point = analyse(solution, self.scales, s.variational_steps, self.origin.tangent, events=s.event_measures,
                             record=False)
             point.ds = delta
             self._cache[delta] = point
@@ -114,7 +114,7 @@ class Segment:
         if trial.linearization is not None and trial.linearization.history is not None:
             return trial
         point = analyse(trial.solution, self.scales, self.settings.variational_steps, self.origin.tangent,
-                        events=self.settings.events)
+                        events=self.settings.event_measures)
         point.ds = float(delta)
         return point
 
@@ -129,7 +129,7 @@ class Segment:
         solution = Solution(self.extended, points[0].solution.t, y, p, message="interpolated on the segment")
         solution.diagnostics = check(solution, self.settings.location_tol)
         point = analyse(solution, self.scales, self.settings.variational_steps, self.origin.tangent,
-                        events=self.settings.events)
+                        events=self.settings.event_measures)
         point.ds = float(delta)
         return point
 

@@ -16,6 +16,8 @@ from rodbvp.bvp.solve import DEFAULT_MAX_NODES, Solution
 
 #: Variational steps per point along a branch (see ContinuationSettings.variational_steps).
 CONTINUATION_VARIATIONAL_STEPS = 1500
+#: The name of the self-contact event (``contact_thickness``).
+CONTACT_EVENT = "contact"
 
 
 class SettingsError(ValueError):
@@ -69,6 +71,14 @@ class ContinuationSettings:
     #: names of user events whose located zero ends the branch (e.g. a self-contact,
     #: :class:`~rodbvp.continuation.contact.SelfContact`)
     terminal_events: Sequence[str] = ()
+    #: types of special points ("LP", "BP") whose first located one ends the branch there
+    stop_at: Sequence[str] = ()
+    #: the rod's thickness: self-contact (the gap of non-neighbouring points, less it) is an
+    #: event "contact" that is located and ends the branch (None: not watched)
+    contact_thickness: float | None = None
+    #: end the branch once the centreline's largest distance from the trivial solution at the
+    #: same parameters exceeds this (a length; problems that know their trivial branch)
+    max_displacement: float | None = None
     #: user stop predicates: a point for which one returns True ends the branch (EP)
     stop_when: Sequence[Callable[[Solution], bool]] = ()
 
@@ -95,9 +105,41 @@ class ContinuationSettings:
                 or not bounds[0] < bounds[1]:
             raise SettingsError(f"bounds must be (lower, upper) with lower < upper, got {self.bounds!r}")
         object.__setattr__(self, "bounds", (float(bounds[0]), float(bounds[1])))
+        for name in ("contact_thickness", "max_displacement"):
+            if getattr(self, name) is not None:
+                _finite_positive(name, getattr(self, name))
+        if self.contact_thickness is not None and CONTACT_EVENT in self.events:
+            raise SettingsError(f"an event is already named {CONTACT_EVENT!r}: rename it or drop contact_thickness")
         unknown = [name for name in self.terminal_events if name not in self.events]
         if unknown:
             raise SettingsError(f"terminal_events {unknown} are not among the events {sorted(self.events)}")
+        wrong = [kind for kind in self.stop_at if kind not in ("LP", "BP")]
+        if wrong:
+            raise SettingsError(f"stop_at takes special-point types 'LP' and 'BP', got {wrong}")
+
+    @property
+    def event_measures(self) -> dict[str, Callable[[Solution], float]]:
+        """The user events and, with ``contact_thickness``, the self-contact gap."""
+        measures = dict(self.events)
+        if self.contact_thickness is not None:
+            from rodbvp.continuation.contact import SelfContact
+
+            measures[CONTACT_EVENT] = SelfContact(self.contact_thickness)
+        return measures
+
+    @property
+    def terminal_event_names(self) -> tuple[str, ...]:
+        return tuple(self.terminal_events) + ((CONTACT_EVENT,) if self.contact_thickness is not None else ())
+
+    @property
+    def stop_predicates(self) -> tuple[Callable[[Solution], bool], ...]:
+        """The user stop conditions and, with ``max_displacement``, the displacement's."""
+        if self.max_displacement is None:
+            return tuple(self.stop_when)
+        from rodbvp.continuation.measures import displacement
+
+        limit = self.max_displacement
+        return tuple(self.stop_when) + (lambda solution: displacement(solution, solution.problem) > limit,)
 
     @property
     def location_tol(self) -> float:

@@ -29,8 +29,11 @@ from rodbvp.continuation.settings import ContinuationSettings
 def branch_tangent(branch: Branch, point: Point) -> np.ndarray:
     """The parent branch's unit direction at ``point`` (the secant of its neighbours), scaled."""
     index = branch.index_of(point)
-    neighbours = [pt for pt in branch.points[max(index - 1, 0):index + 2] if pt is not point]
-    secant = branch.scales.scaled(neighbours[-1].u - neighbours[0].u)
+    around = branch.points[max(index - 1, 0):index + 2]
+    if len(around) < 2:
+        return point.tangent
+    # the neighbours' secant; at an end of the branch (a BP that ended it) the last step's
+    secant = branch.scales.scaled(around[-1].u - around[0].u)
     return secant / np.linalg.norm(secant)
 
 
