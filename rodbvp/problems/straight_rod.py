@@ -62,8 +62,13 @@ def greenhill(support: str, twist: float, chi3: float = 1.0, length: float = 1.0
     With ``twist_free`` (the default) the rod is written in the twist-free frame, with
     theta(-L/2) = 0 as one more gauge: the straight rod's frame then does not turn (its
     twist is in theta), so the mesh resolves the bending only, not the twist.
+
+    ``energy`` replaces the isotropic rod of twist stiffness ``chi3`` (e.g. a slightly
+    anisotropic one, whose double branch point splits into two simple ones; it needs
+    ``twist_free=False``), and the twist stiffness is then read from it.
     """
-    energy = isotropic_kirchhoff(chi3=chi3)
+    energy = isotropic_kirchhoff(chi3=chi3) if energy is None else energy
+    chi3 = float(energy.torque_jacobian(np.zeros(3))[2, 2])
     layout = StateLayout(frame=True, twist_free=twist_free)
     equations = RodEquations(energy, layout)
     kappa3 = twist / length
