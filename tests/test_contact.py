@@ -7,7 +7,8 @@ from scipy.optimize import brentq, minimize_scalar
 from scipy.special import ellipe, ellipk
 
 from rodbvp.continuation import Continuation, ContinuationSettings, SettingsError, Stop
-from rodbvp.continuation.contact import SelfContact, centreline
+from rodbvp.bvp.shape import centreline
+from rodbvp.continuation.contact import SelfContact
 from rodbvp.bvp.solve import solve
 from rodbvp.exact.helix import Helix
 from rodbvp.problems.helix_problems import clamped_helix

@@ -257,18 +257,11 @@ def _cut_after(folder: Path, branch: int, point: int) -> None:
     state.save()
 
 
-#: The engine resumes from stored solutions without solve_bvp's interval residuals, which the
-#: mesh coarsening of the next step reads: where that step coarsens (here the last step of the
-#: switched branches) the resumed point differs in the last digits.  Fixed when the writer stores
-#: the residuals with the solution (asked of the engine).
-COARSENED_STEP = pytest.mark.xfail(strict=False, reason="interval residuals are not stored with the solutions")
-
-
-@pytest.mark.parametrize("branch, point", [(1, 1), (1, 9), (2, 1), (2, 2), (3, 1), (3, 13),
-                                           pytest.param(3, 14, marks=COARSENED_STEP)])
+@pytest.mark.parametrize("branch, point", [(1, 1), (1, 9), (2, 1), (2, 2), (3, 1), (3, 13), (3, 14)])
 def test_resume_from_every_kind_of_cut(uninterrupted, tmp_path, branch, point):
     """Deterministic cuts (the tables as a kill right after a point leaves them): a switched
-    branch with exactly two points (the BP and one step) continues as if never stopped."""
+    branch with exactly two points (the BP and one step) continues as if never stopped; (3, 14)
+    cuts before a step that coarsens the mesh, which reads the stored interval residuals."""
     config, whole = uninterrupted
     folder = tmp_path / "cut"
     shutil.copytree(whole, folder)

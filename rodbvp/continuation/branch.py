@@ -92,12 +92,14 @@ class BranchWriter(Observer):
 
     def write(self, row: dict, t: np.ndarray, y: np.ndarray, p: np.ndarray,
               parameter_names: tuple[str, ...], unknowns: tuple[str, ...],
-              state_names: tuple[str, ...] = ()) -> None:
-        """Append a point (and its solution, with the names of its state rows); labelled
-        points also to special_points.csv."""
+              state_names: tuple[str, ...] = (), residuals: np.ndarray | None = None) -> None:
+        """Append a point (and its solution, with the names of its state rows and solve_bvp's
+        interval residuals, which the mesh coarsening of a resumed step reads); labelled points
+        also to special_points.csv."""
+        extra = {} if residuals is None else {"residuals": np.asarray(residuals)}
         np.savez(self.solution_path(row["branch"], row["point"]), t=t, y=y, p=p,
                  parameter_names=np.array(parameter_names), unknowns=np.array(unknowns),
-                 state_names=np.array(state_names))
+                 state_names=np.array(state_names), **extra)
         self._append(self.points_path, row)
         if row["type"]:
             self._append(self.special_path, row)
@@ -147,7 +149,7 @@ class BranchWriter(Observer):
     def point(self, branch, point, row: dict) -> None:
         problem = point.solution.problem
         self.write(row, point.solution.t, point.solution.y, point.solution.p, problem.parameter_names,
-                   problem.unknowns, problem.equations.layout.names)
+                   problem.unknowns, problem.equations.layout.names, point.solution.interval_residuals)
 
     def special(self, branch, special, row: dict) -> None:
         self.mark(row)

@@ -8,14 +8,14 @@ neighbours along it come within h of each other.  :class:`SelfContact` measures 
 with the exclusion e a few thicknesses (points closer than that along the rod are neighbours,
 whose distance is about |s - s'| > h on any centreline that is not folded within a thickness);
 g > 0 while the rod is free, g = 0 at contact.  As a user event (``ContinuationSettings.events``)
-its zero is located as a UZ; listed in ``terminal_events`` it ends the branch there
+its zero is located as a UZ; listed in ``terminal_events`` (or with ``contact_thickness``) it
+ends the branch there
 (:class:`~rodbvp.continuation.points.Stop.EVENT`).
 
 The minimum is found on a grid of the centreline and refined over (s, s') from the grid's
 best pair, so that g is a smooth function of the solution where the closest pair moves
-smoothly (root finding on it needs that).  The centreline comes from the solution's own
-reconstruction: the position rows of a frame or planar layout, or the cylindrical coordinates
-(rho, phi, z) about the force axis.
+smoothly (root finding on it needs that).  The centreline is the solution's own reconstruction
+(:func:`rodbvp.bvp.shape.centreline`).
 """
 
 from __future__ import annotations
@@ -26,30 +26,13 @@ import numpy as np
 from scipy.optimize import minimize
 
 from rodbvp.bvp.problem import T_END, T_START
+from rodbvp.bvp.shape import centreline
 from rodbvp.bvp.solve import Solution
 
 #: Points of the grid on which the closest pair is first looked for.
 CONTACT_GRID = 241
 #: Default exclusion, in rod thicknesses: points closer along the rod are neighbours.
 EXCLUSION_THICKNESSES = 4.0
-
-
-def centreline(solution: Solution, t: np.ndarray) -> np.ndarray:
-    """Positions (3, m) of the centreline at t in [-1/2, 1/2], whatever the layout."""
-    layout = solution.problem.equations.layout
-    states = solution(np.asarray(t, dtype=float))
-    if layout.frame:
-        material, spatial = layout.material_states(states, solution.length * np.asarray(t, dtype=float))
-        return spatial[material.rows("X", "Y", "Z")]
-    if layout.planar:
-        x, z = states[layout.row("x")], states[layout.row("z")]
-        return np.array([x, np.zeros_like(x), z])
-    if layout.cylindrical:
-        rho = solution.problem.equations.cylindrical_radius(states, solution.nu)
-        phi, z = states[layout.row("phi")], states[layout.row("z")]
-        return np.array([rho * np.cos(phi), rho * np.sin(phi), z])
-    raise ValueError(f"{solution.problem.name}: the layout {layout.names} does not reconstruct the centreline; "
-                     "self-contact needs a frame, planar or cylindrical layout")
 
 
 @dataclass(frozen=True)

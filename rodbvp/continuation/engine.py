@@ -55,6 +55,10 @@ from rodbvp.continuation.segment import Segment
 from rodbvp.continuation.settings import ContinuationSettings
 from rodbvp.continuation.step import correct, step_offset, trivial_offset
 
+#: Points at the end of a branch that keep their variational solutions (a few MB each for a
+#: frame layout): the step loop predicts from the last and the one before, locates on segments
+#: from the last two or (double kernels) three.  Special points keep theirs, for switching.
+KEPT_HISTORIES = 3
 #: A corrector is off the trivial branch when its distance from it (scaled states and
 #: unknowns) exceeds this multiple of the tolerance: the solution checks allow the same factor.
 TRIVIAL_FACTOR = 1e3
@@ -214,7 +218,8 @@ class Continuation:
         writer.truncate(branch_id, int(last_row["point"]), int(last_row["step"]))
         stored = {int(r["point"]): load_solution(folder, branch_id, int(r["point"])) for r in (before_row, last_row)}
         self.check_stored(next(iter(stored.values())), folder)
-        before, last = (Solution(self.extended, d["t"], d["y"], d["p"]) for d in stored.values())
+        before, last = (Solution(self.extended, d["t"], d["y"], d["p"], interval_residuals=d.get("residuals"))
+                        for d in stored.values())
         meta = load_branch(folder, branch_id)
         if meta is not None:
             scales = BranchScales(meta["weights"], int(meta["base_nodes"]))
@@ -229,6 +234,7 @@ class Continuation:
         current = self.analyse(last, secant, scales)
         before_point.ds, current.ds = float(before_row["ds"] or 0.0), float(last_row["ds"])
         for point, row in ((before_point, before_row), (current, last_row)):
+            point.solution.niter = int(row.get("niter", 0) or 0)  # as the corrector reported it
             point.type = row["type"]
             point.label = int(row["label"]) if row["type"] else None
             point.kernel_dimension = int(row.get("kernel_dimension", 0) or 0)
@@ -238,10 +244,9 @@ class Continuation:
         ds = current.ds
         if int(last_row.get("niter", self.settings.easy_iterations + 1)) <= self.settings.easy_iterations:
             ds = min(ds * self.settings.grow, self.settings.ds_max)  # as the step loop would have
-        current.ds = ds
         for watcher in self._watchers:
             watcher.started(branch)
-        return self._continue(branch, current, step=int(last_row["step"]), switched=False)
+        return self._continue(branch, current, step=int(last_row["step"]), switched=False, ds=ds)
 
     def check_stored(self, data: dict, folder) -> None:
         """Refuse a stored solution whose states do not fit this problem's layout (a run
@@ -266,11 +271,15 @@ class Continuation:
         return switch(self, branch, point, senses, problem, settings)
 
     # -- the step loop -------------------------------------------------------------
-    def _continue(self, branch: Branch, current: Point, step: int, switched: bool) -> Branch:
+    def _continue(self, branch: Branch, current: Point, step: int, switched: bool,
+                  ds: float | None = None) -> Branch:
+        """The step loop from ``current`` (the branch's step ``step``; ``max_steps`` counts from
+        the branch's start, so a resumed branch takes the steps it had left) with step size
+        ``ds`` (default: the current point's, or the settings')."""
         s = self.settings
         scales = branch.scales
-        ds = current.ds or s.ds
-        last_step = step + s.max_steps
+        ds = ds or current.ds or s.ds
+        last_step = s.max_steps
         bound, stops = self._limits()
         try:
             while step < last_step:
@@ -398,7 +407,7 @@ class Continuation:
         if end is not None:
             self._record(branch, self._labelled(end, "EP"), step)
         else:
-            self._warn(branch, f"the end at {self.parameter} = {edge:g} was not located "
+            self.warn(branch, f"the end at {self.parameter} = {edge:g} was not located "
                                f"({finding.special.message}); the branch ends at its last point")
             self._mark_endpoint(branch, step)
         branch.stop, branch.stop_detail = stop
@@ -422,19 +431,24 @@ class Continuation:
             self._record(branch, point, step)
             return
         branch.special.append(special)
-        self._warn(branch, f"{special.kind} between {self.parameter} = {special.bracket[0]:.10g} and "
+        self.warn(branch, f"{special.kind} between {self.parameter} = {special.bracket[0]:.10g} and "
                            f"{special.bracket[1]:.10g} {special.message}")
         row = self._special_row(branch, special, step)
         for watcher in self._watchers:
             watcher.special(branch, special, row)
 
-    def _warn(self, branch: Branch, message: str) -> None:
+    def warn(self, branch: Branch, message: str) -> None:
+        """Record a warning on ``branch`` and tell the observers as it happens."""
         branch.warnings.append(message)
         for watcher in self._watchers:
             watcher.warning(branch, message)
 
     def _record(self, branch: Branch, point: Point, step: int) -> None:
         branch.points.append(point)
+        if len(branch.points) > KEPT_HISTORIES:
+            old = branch.points[-KEPT_HISTORIES - 1]
+            if not old.type and old.linearization is not None and old.linearization.history is not None:
+                old.linearization = replace(old.linearization, history=None, t=None)
         row = table_row(branch, point, step, branch.offset + len(branch.points) - 1, self.problem)
         branch.rows.append(row)
         for watcher in self._watchers:

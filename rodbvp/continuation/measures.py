@@ -51,7 +51,7 @@ def displacement(solution: Solution, problem: BoundaryValueProblem) -> float:
     """The largest distance of the centreline from the trivial solution's at the same
     parameters (in length units; NaN where the problem knows no trivial branch or the layout
     reconstructs no centreline): the geometric amplitude of a deformed helix, ring or rod."""
-    from rodbvp.continuation.contact import centreline
+    from rodbvp.bvp.shape import centreline
 
     if problem.trivial is None:
         return float("nan")

@@ -88,6 +88,6 @@ def switch(engine, branch: Branch, point: Point, senses: Sequence[float] = (1.0,
     for sense in senses:
         new = other.run(start, initial_tangent=sense * direction, origin=(branch.id, point.label), parent=branch)
         if len(new.points) == 1:
-            new.warnings.append(f"no step away from the BP at {point.parameter:.10g} converged ({new.stop_reason})")
+            other.warn(new, f"no step away from the BP at {point.parameter:.10g} converged ({new.stop_reason})")
         branches.append(new)
     return branches

@@ -20,6 +20,9 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
+from rodbvp.bvp.shape import centreline as solution_centreline  # noqa: E402
+from rodbvp.bvp.shape import has_centreline, positions  # noqa: E402, F401
+
 #: Points along the rod at which shapes are drawn.
 SHAPE_POINTS = 301
 #: A reference curve is straight (its axis is its direction) when its second principal extent
@@ -32,31 +35,9 @@ PANEL = 2.7
 VIEW_ELEVATION, VIEW_AZIMUTH = 18.0, -60.0
 
 
-def has_centreline(problem) -> bool:
-    """Whether solutions of ``problem`` carry a centreline (frame, planar or cylindrical states)."""
-    layout = problem.equations.layout
-    return bool(layout.frame or layout.planar or layout.cylindrical)
-
-
-def positions(layout, equations, y: np.ndarray, s: np.ndarray, nu: float) -> np.ndarray:
-    """The centreline (3, m) of states ``y`` of ``layout`` at arclengths ``s``."""
-    material, states = layout.material_states(y, s)
-    if layout.frame:
-        return states[material.rows("X", "Y", "Z")]
-    if layout.planar:
-        return np.vstack([states[material.row("x")], np.zeros(s.size), states[material.row("z")]])
-    if layout.cylindrical:
-        rho = equations.cylindrical_radius(y, nu)
-        phi, z = states[material.row("phi")], states[material.row("z")]
-        return np.vstack([rho * np.cos(phi), rho * np.sin(phi), z])
-    raise ValueError(f"layout {layout.names} has no centreline (add frame, planar or cylindrical states)")
-
-
 def centreline(solution, points: int = SHAPE_POINTS) -> np.ndarray:
     """The centreline (3, points) of a :class:`~rodbvp.bvp.solve.Solution`."""
-    t = np.linspace(-0.5, 0.5, points)
-    problem = solution.problem
-    return positions(problem.equations.layout, problem.equations, solution(t), solution.length * t, solution.nu)
+    return solution_centreline(solution, np.linspace(-0.5, 0.5, points))
 
 
 def trivial_centreline(solution, points: int = SHAPE_POINTS) -> np.ndarray | None:
@@ -68,7 +49,7 @@ def trivial_centreline(solution, points: int = SHAPE_POINTS) -> np.ndarray | Non
     t = np.linspace(-0.5, 0.5, points)
     trivial = problem.trivial(solution.parameters)
     nu = trivial.unknowns.get("nu", solution.nu)
-    return positions(problem.equations.layout, problem.equations, trivial.states(t), solution.length * t, nu)
+    return positions(problem, trivial.states(t), solution.length * t, nu)
 
 
 def auto_axis(curve: np.ndarray) -> tuple[np.ndarray, np.ndarray]:

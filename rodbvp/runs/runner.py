@@ -31,12 +31,11 @@ summary.json, bifurcation.png and (for problems with a centreline) shapes.png.
 
 from __future__ import annotations
 
-import csv
 import itertools
 import tempfile
 import time
 from collections.abc import Mapping, Sequence
-from dataclasses import dataclass, replace
+from dataclasses import dataclass
 from pathlib import Path
 
 from rodbvp.continuation.observers import Observer
@@ -312,22 +311,6 @@ def _interrupted(folder: Path, config: RunConfig, out) -> str:
 
 
 # -- executing a run ---------------------------------------------------------------------------
-class ReleaseHistories(Observer):
-    """Drops the recorded variational solutions of the points a branch no longer needs (all but
-    its last three: the step loop predicts from the last point and locates on segments from the
-    last two), so that memory does not grow with the branch (a few MB per point for a frame
-    layout).  The solutions stay; a run switches from stored points, analysed again."""
-
-    #: Points at the end of a branch that keep their histories.
-    KEEP = 3
-
-    def point(self, branch, point, row: dict) -> None:
-        if len(branch.points) > self.KEEP:
-            old = branch.points[-self.KEEP - 1]
-            if old.linearization is not None and old.linearization.history is not None:
-                old.linearization = replace(old.linearization, history=None, t=None)
-
-
 
 @dataclass
 class _Result:
@@ -349,7 +332,7 @@ class _Run:
         self.prepared, self.config, self.folder, self.state = prepared, prepared.config, folder, state
         self.writer = BranchWriter(folder)
         self.progress = RunProgress() if progress else None
-        self.observers = [StateRecorder(state), ReleaseHistories(), *([self.progress] if self.progress else []),
+        self.observers = [StateRecorder(state), *([self.progress] if self.progress else []),
                           *observers]
 
     def execute(self) -> None:
@@ -452,33 +435,13 @@ class _Run:
         last = rows.iloc[self._regular(rows)[-1]]
         done, point = int(last["step"]), int(last["point"])
         self.state.keep_warnings_before(task.branch, point)
-        remaining = settings.max_steps - done
-        if remaining < 1:
-            return self._close_at_max_steps(task, last, settings)
         if self.progress:
             self.progress.expect(task.branch, settings.max_steps, done)
-        engine = Continuation(self._problem(task), self.config.parameter, replace(settings, max_steps=remaining),
-                              self.writer, observers=self.observers)
+        engine = Continuation(self._problem(task), self.config.parameter, settings, self.writer,
+                              observers=self.observers)
         branch = engine.resume(self.folder, task.branch)
         return _Result(branch.stop.name if branch.stop else "", stop_reason(branch, settings.max_steps),
                        list(branch.warnings))
-
-    def _close_at_max_steps(self, task: Task, last, settings) -> _Result:
-        """A branch killed after its last step and before its end was marked: mark it as the
-        step loop would have (the EP row of special_points.csv is its points.csv row, labelled)."""
-        from rodbvp.continuation.points import Stop
-
-        point, step = int(last["point"]), int(last["step"])
-        self.writer.truncate(task.branch, point, step)
-        with (self.folder / "points.csv").open(newline="") as handle:
-            reader = csv.DictReader(handle)
-            row = next(r for r in reader if r["branch"] == str(task.branch) and r["point"] == str(point))
-        row.update(label=str(self.writer.new_label()), type="EP", status="located")
-        self.writer.mark(row)
-        self.writer.close()
-        reason = (f"{Stop.MAX_STEPS.value}: max_steps = {settings.max_steps} at {self.config.parameter} = "
-                  f"{float(last['value']):.10g}")
-        return _Result(Stop.MAX_STEPS.name, reason, [])
 
     # -- switching --------------------------------------------------------------------
     def _located_bps(self, branch: int):

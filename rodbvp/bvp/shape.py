@@ -1,0 +1,43 @@
+"""The centreline of a solution in space, whatever the layout that carries it.
+
+Frame layouts carry the position (helical layouts turned back into space by the arclength),
+planar ones (x, z) in the plane y = 0, cylindrical ones (phi, z) about the force axis with the
+radius from the first integrals (``eq:rhocyl``).  One function serves self-contact, the
+displacement measure and the figures.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from rodbvp.bvp.problem import BoundaryValueProblem
+from rodbvp.bvp.solve import Solution
+
+
+def has_centreline(problem: BoundaryValueProblem) -> bool:
+    """Whether solutions of ``problem`` carry a centreline (frame, planar or cylindrical states)."""
+    layout = problem.equations.layout
+    return bool(layout.frame or layout.planar or layout.cylindrical)
+
+
+def positions(problem: BoundaryValueProblem, y: np.ndarray, s: np.ndarray, nu: float) -> np.ndarray:
+    """The centreline (3, m) of states ``y`` (n, m) of ``problem`` at arclengths ``s``."""
+    layout, equations = problem.equations.layout, problem.equations
+    s = np.asarray(s, dtype=float)
+    material, states = layout.material_states(y, s)
+    if layout.frame:
+        return states[material.rows("X", "Y", "Z")]
+    if layout.planar:
+        return np.vstack([states[material.row("x")], np.zeros(s.size), states[material.row("z")]])
+    if layout.cylindrical:
+        rho = equations.cylindrical_radius(y, nu)
+        phi, z = states[material.row("phi")], states[material.row("z")]
+        return np.vstack([rho * np.cos(phi), rho * np.sin(phi), z])
+    raise ValueError(f"{problem.name}: the layout {layout.names} does not reconstruct the centreline; "
+                     "add frame, planar or cylindrical states")
+
+
+def centreline(solution: Solution, t: np.ndarray) -> np.ndarray:
+    """Positions (3, m) of the solution's centreline at t in [-1/2, 1/2]."""
+    t = np.asarray(t, dtype=float)
+    return positions(solution.problem, solution(t), solution.length * t, solution.nu)
