@@ -41,7 +41,7 @@ from rodbvp.continuation.analysis import analyse
 from rodbvp.continuation.arclength import continuation_problem, point_vector
 from rodbvp.continuation.branch import BranchWriter, load_branch, load_solution, read_points
 from rodbvp.continuation.events import Bound, BranchPoint, DoubleKernel, Finding, Fold, user_events
-from rodbvp.continuation.measures import table_row
+from rodbvp.continuation.measures import displacement, table_row
 from rodbvp.continuation.observers import Observer, ProgressBar
 from rodbvp.continuation.points import (
     LOCATED,
@@ -285,7 +285,7 @@ class Continuation:
             while step < last_step:
                 # 1-3: predict, correct, reject and halve, analyse
                 previous = branch.points[-2] if len(branch.points) >= 2 and branch.points[-1] is current else None
-                new, rejection = self._step(current, ds, scales, previous)
+                new, rejection = self._step(current, ds, scales, previous, switched)
                 if new is None:
                     ds *= s.shrink
                     if ds < s.ds_min:
@@ -323,9 +323,13 @@ class Continuation:
                 if edge is not None:
                     self._stop_at(branch, new if end.point is not None else None, stops[edge], step, edge, end)
                     break
-                if any(stop(new.solution) for stop in s.stop_predicates):
+                far = s.max_displacement is not None and displacement(new.solution, self.extended) > s.max_displacement
+                if far or any(stop(new.solution) for stop in s.stop_when):
                     self._record(branch, self._labelled(new, "EP"), step)
                     branch.stop = Stop.CONDITION
+                    branch.stop_detail = (f"the displacement from the trivial solution exceeds max_displacement = "
+                                          f"{s.max_displacement:g} at {self.parameter} = {new.parameter:.10g}"
+                                          if far else f"a stop_when condition at {self.parameter} = {new.parameter:.10g}")
                     break
                 # 7: record, grow
                 self._record(branch, new, step)
@@ -340,15 +344,24 @@ class Continuation:
                 watcher.finished(branch)
         return branch
 
-    def _step(self, current: Point, ds: float, scales: BranchScales,
-              previous: Point | None) -> tuple[Point | None, str]:
-        """One predictor-corrector step: (the analysed new point, "") or (None, why not)."""
+    def _step(self, current: Point, ds: float, scales: BranchScales, previous: Point | None,
+              switched: bool = False) -> tuple[Point | None, str]:
+        """One predictor-corrector step: (the analysed new point, "") or (None, why not).  A
+        switched branch has left the trivial branch by construction: ``stay_on_trivial`` is
+        not applied to it."""
         s = self.settings
         solution = correct(self.extended, current, current.tangent, ds, scales, s.tol, s.max_nodes,
                            previous=previous)
         if not solution.converged:
             return None, solution.failure
         new = self.analyse(solution, current.tangent, scales)
+        if switched and current.type == "EP" and current.ds == 0.0:
+            # the first step of a switched branch starts along the kernel direction transverse to
+            # the parent branch, which is the new branch's tangent only at a pitchfork (at a
+            # transcritical point the new tangent leans along the parent's, by an angle set by
+            # second derivatives): the corrector on the hyperplane across that direction lands
+            # on the new branch, and the turn and offset checks start from its own tangent
+            return new, ""
         turn = np.arccos(np.clip(new.tangent @ current.tangent, -1.0, 1.0))
         if turn > s.max_turn:
             return None, f"the tangent turns by {turn:.3g} rad > max_turn = {s.max_turn:g} in one step"
@@ -356,7 +369,7 @@ class Continuation:
         if offset > np.tan(s.max_turn):
             return None, (f"the corrector landed {offset:.3g} ds off the tangent line (> tan(max_turn) = "
                           f"{np.tan(s.max_turn):.3g}): a jump to another branch")
-        if s.stay_on_trivial and self.problem.trivial is not None:
+        if s.stay_on_trivial and self.problem.trivial is not None and not switched:
             distance = trivial_offset(solution, scales)
             if distance > TRIVIAL_FACTOR * s.tol:
                 return None, (f"the corrector left the trivial branch (distance {distance:.3g} > "

@@ -60,7 +60,7 @@ class ContinuationSettings:
     detect_branch_points: bool = True
     detect_double_kernels: bool = True
     #: reject steps that leave the problem's trivial branch (helix, straight rod, ring;
-    #: only problems that know theirs, ``BoundaryValueProblem.trivial``)
+    #: only problems that know theirs, ``BoundaryValueProblem.trivial``; not on switched branches)
     stay_on_trivial: bool = False
     #: Runge-Kutta steps of the variational solution at every point (fewer than the
     #: linearised-problem default: the tests only need its sign and smoothness, and the
@@ -130,16 +130,6 @@ class ContinuationSettings:
     @property
     def terminal_event_names(self) -> tuple[str, ...]:
         return tuple(self.terminal_events) + ((CONTACT_EVENT,) if self.contact_thickness is not None else ())
-
-    @property
-    def stop_predicates(self) -> tuple[Callable[[Solution], bool], ...]:
-        """The user stop conditions and, with ``max_displacement``, the displacement's."""
-        if self.max_displacement is None:
-            return tuple(self.stop_when)
-        from rodbvp.continuation.measures import displacement
-
-        limit = self.max_displacement
-        return tuple(self.stop_when) + (lambda solution: displacement(solution, solution.problem) > limit,)
 
     @property
     def location_tol(self) -> float:
