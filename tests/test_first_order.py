@@ -85,3 +85,31 @@ def test_shapes_of_problem_c_are_family_two(problem_c):
         sign = (-1.0) ** ((mode - 1) // 2) if mode % 2 else (-1.0) ** (mode // 2)
         expected_end = sign * np.sin(ALPHA) ** 2 / (helix.radius ** 2 * helix.force ** 2)
         assert comparison.rho_end == pytest.approx(expected_end, rel=SHAPE_RTOL), (s3, mode)
+
+
+@pytest.mark.parametrize("family, mode", [("I", 1), ("II", 2), ("III", 1)])
+def test_first_order_shapes_drawn_are_the_papers(family, mode):
+    """The displacement of the centreline that the families' figures draw (null mode of the
+    linearised problem, mapped through the centreline reconstruction) is, about the force
+    axis, a single wavenumber Q in rho and z with |delta rho| / |delta z| = |c_rho0 Q / c_z0|
+    (``crhophiz``: rho_(1) = c_rho0 kappa_(1), z_(1)' = c_z0 kappa_(1))."""
+    from rodbvp.tables.families import FAMILY_PROBLEM, first_order_mode
+    from rodbvp.tables.first_order import paper_coefficients
+
+    points = 401
+    helix, displacement, located = first_order_mode(FAMILY_PROBLEM[family], family, mode, ALPHA, points=points)
+    assert (located.family, located.mode) == (family, mode)
+    x, y, z = helix
+    radius = np.hypot(x, y)
+    assert np.allclose(radius, 1.0, rtol=1e-12)  # the axis is z
+    s = (z - z[0]) / np.cos(ALPHA)  # the helix climbs cos(alpha) per unit length
+    Q = located.wavenumber
+    basis = np.column_stack([np.ones_like(s), s, np.cos(Q * s), np.sin(Q * s)])
+    amplitudes = []
+    for component in ((x * displacement[0] + y * displacement[1]) / radius, displacement[2]):
+        c, *_ = np.linalg.lstsq(basis, component, rcond=None)
+        amplitude = np.hypot(c[2], c[3])
+        assert np.abs(basis @ c - component).max() < 1e-6 * amplitude
+        amplitudes.append(amplitude)
+    c_rho, _, c_z = paper_coefficients(Helix(alpha=ALPHA, s3=located.s3))
+    assert amplitudes[0] / amplitudes[1] == pytest.approx(abs(c_rho * Q / c_z), rel=1e-7)

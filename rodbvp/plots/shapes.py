@@ -95,8 +95,9 @@ def shapes_figure(solutions: Sequence, references: Sequence | None = None, label
 
     Parameters
     ----------
-    solutions : sequence of Solution
-        Solutions with a centreline (:func:`has_centreline`).
+    solutions : sequence of Solution or of arrays (3, m)
+        Solutions with a centreline (:func:`has_centreline`), or centrelines already computed
+        (a first-order shape, say; give their ``references`` then).
     references : sequence, optional
         One undeformed centreline (3, m) per solution, or None each; default: the problem's
         trivial solution at the same parameters (:func:`trivial_centreline`).
@@ -121,11 +122,12 @@ def shapes_figure(solutions: Sequence, references: Sequence | None = None, label
     count = len(solutions)
     if count == 0:
         raise ValueError("shapes_figure needs at least one solution")
+    given = [isinstance(s, np.ndarray) for s in solutions]
     if planar is None:
-        planar = all(s.problem.equations.layout.planar for s in solutions)
-    curves = [centreline(s) for s in solutions]
+        planar = not any(given) and all(s.problem.equations.layout.planar for s in solutions)
+    curves = [np.asarray(s, dtype=float) if g else centreline(s) for s, g in zip(solutions, given)]
     if references is None:
-        references = [trivial_centreline(s) for s in solutions]
+        references = [None if g else trivial_centreline(s) for s, g in zip(solutions, given)]
     references = [None if r is None else np.asarray(r, dtype=float) for r in references]
     if exaggerate != 1.0:
         curves = [r + exaggerate * (c - r) if r is not None and r.shape == c.shape else c

@@ -56,7 +56,7 @@ _COLUMNS = [
            "largest change of the material curvatures along the rod from the trivial solution at the same "
            "parameters (or from the first point of branch 1 where the problem knows no trivial solution); "
            "0 on the trivial branch, continuous at branch points", "amplitude"),
-    Column("displacement", r"\max|\Delta Y|", "length",
+    Column("displacement", r"\max|\Delta\mathbf{r}|", "length",
            "largest distance of the centreline from the trivial solution's at the same parameters (empty where "
            "the problem knows no trivial solution)", "displacement"),
     Column("end_X", "X(L/2)", "length", "frame layouts: x of the second end (in space)", "end position"),

@@ -222,7 +222,7 @@ def _coincidence(value: float, families, modes, alpha, radius, chi3, length) -> 
 def to_markdown(table: pd.DataFrame, digits: int = 10) -> str:
     """A Markdown rendering of the table (alpha in units of pi, s3 to ``digits``)."""
     shown = table.copy()
-    shown["alpha"] = [_alpha_label(a) for a in shown["alpha"]]
+    shown["alpha"] = [alpha_label(a) for a in shown["alpha"]]
     header = "| " + " | ".join(shown.columns) + " |"
     rule = "|" + "|".join("---" for _ in shown.columns) + "|"
     lines = [header, rule]
@@ -239,10 +239,13 @@ def to_markdown(table: pd.DataFrame, digits: int = 10) -> str:
     return "\n".join(lines) + "\n"
 
 
-def _alpha_label(alpha: float) -> str:
+def alpha_label(alpha: float, tex: bool = False) -> str:
+    """A tilt as a fraction of pi when it is one with denominator <= 64 ("3pi/8", or
+    the LaTeX "3\\pi/8" with ``tex``), else its value."""
+    pi = r"\pi" if tex else "pi"
     for denominator in (1, 2, 4, 8, 16, 32, 64):
         numerator = alpha / np.pi * denominator
         if abs(numerator - round(numerator)) < 1e-12 and round(numerator) > 0:
             n = int(round(numerator))
-            return f"{'' if n == 1 else n}pi/{denominator}" if denominator > 1 else f"{'' if n == 1 else n}pi"
+            return f"{'' if n == 1 else n}{pi}/{denominator}" if denominator > 1 else f"{'' if n == 1 else n}{pi}"
     return f"{alpha:.6g}"

@@ -27,6 +27,8 @@ kept as an extra, with what it is.
 
 from __future__ import annotations
 
+import time
+from collections.abc import Iterator
 from dataclasses import dataclass, field, replace
 
 import numpy as np
@@ -34,6 +36,7 @@ import numpy as np
 from rodbvp.bvp.critical import critical_points_along
 from rodbvp.bvp.linearized import Linearization, linearize
 from rodbvp.bvp.problem import T_END, T_START, BoundaryValueProblem
+from rodbvp.bvp.shape import positions
 from rodbvp.bvp.solve import solution_from_states
 from rodbvp.continuation import Continuation, ContinuationSettings
 from rodbvp.continuation.points import Point
@@ -61,6 +64,18 @@ SCAN_SPACING = 0.05
 #: exponents reach |QL| ~ 25 for the modes tabulated, so 1000 steps leave (h |QL|)^4 / 5! ~ 3e-9,
 #: three orders inside the tables' 1e-6.
 VARIATIONAL_STEPS = 1000
+#: Mesh of the linearised scans: the helix is exact on any mesh (its states are constant in
+#: the frame turning at tau0) and the variational solutions are integrated on their own
+#: VARIATIONAL_STEPS grid, so the mesh only carries the trivial state -- the 41 nodes of the
+#: helix problems' guesses.
+SCAN_MESH = np.linspace(T_START, T_END, 41)
+#: Samples of a null mode for its parity (delta rho is smooth: a few per wavelength suffice
+#: for the tabulated QL <= 25; 201 give 8).
+PARITY_SAMPLES = np.linspace(T_START, T_END, 201)
+#: Relative step of the central difference that turns a null mode into the centreline's
+#: first-order displacement (the reconstruction is nonlinear: at alpha = pi/64 the force is
+#: small and rho = sqrt(S^2 - J^2)/|F| curves strongly, so the displacement must be linearised).
+FIRST_ORDER_STEP = 1e-6
 #: Step control of the continuations along the helix branch (scaled arclength), which stay on
 #: it: near a transcritical branch point the other branch crosses at an angle that, in the
 #: scaled coordinates, can be tiny (its mode lives in the small curvature rows), so a long step
@@ -193,8 +208,7 @@ def _classify(method: str, name: str, problem: BoundaryValueProblem, parameter: 
     Q = exponent_wavenumber(problem, parameters)
     if name in SUPPORTS:
         return Located(method, name, s3, Q, "", dimension, name, 0, "+" if s3 > 0 else "-")
-    t = np.linspace(T_START, T_END, 201)
-    parity_ = parity(radius_change(problem, lin, direction, parameters, t)) if direction is not None else ""
+    parity_ = parity(radius_change(problem, lin, direction, parameters, PARITY_SAMPLES)) if direction is not None else ""
     family, mode, note = family_mode(name, Q, parameters["L"], parity_)
     tau0 = problem.equations.layout.frame_rate  # the helix problems turn their frame at tau0
     root = "+" if s3 > 2 * tau0 else "-"
@@ -227,8 +241,6 @@ def critical_twists_of(name: str, alpha: float, side: float = 1.0, radius: float
     -------
     ProblemRun
     """
-    import time
-
     problem, guess, parameter = _helix_problem(name, alpha, radius, chi3, side)
     length = problem.parameters["L"]
     to_parameter = 1.0 if parameter == "s3" else length / chi3
@@ -267,18 +279,29 @@ def critical_twists_of(name: str, alpha: float, side: float = 1.0, radius: float
     # the linearised problem over the same range (the start is the domain's edge)
     started = time.perf_counter()
     lower, upper = sorted((branch.points[0].parameter, branch.points[-1].parameter))
-    count = int((upper - lower) / (SCAN_SPACING / radius * to_parameter)) + 2
-    values = np.linspace(lower, upper, count)
-    mesh = np.linspace(T_START, T_END, 41)
-    for critical in critical_points_along(problem, parameter, values, mesh, VARIATIONAL_STEPS):
-        if critical.kind == "unconfirmed":
+    for critical, lin, direction in _linearized_criticals(problem, parameter, lower, upper,
+                                                          SCAN_SPACING / radius * to_parameter):
+        if lin is None:
             run.warnings.append(f"linearized: a sign change of the BP test near {critical.value:.10g} without a zero")
             continue
-        lin = _recorded(problem, parameter, critical.value, mesh)
         run.located.append(_classify("linearized", name, problem, parameter, critical.value, lin,
-                                     lin.null_vectors(1)[:, 0], critical.kernel_dimension))
+                                     direction, critical.kernel_dimension))
     run.seconds["linearized"] = time.perf_counter() - started
     return run
+
+
+def _linearized_criticals(problem: BoundaryValueProblem, parameter: str, lower: float, upper: float,
+                          spacing: float) -> Iterator[tuple]:
+    """The critical points of the linearised problem about the helix on [lower, upper] (grid
+    ``spacing``), each with its recorded linearisation and null mode (None, None for a sign
+    change of the BP test without a zero)."""
+    values = np.linspace(lower, upper, int((upper - lower) / spacing) + 2)
+    for critical in critical_points_along(problem, parameter, values, SCAN_MESH, VARIATIONAL_STEPS):
+        if critical.kind == "unconfirmed":
+            yield critical, None, None
+            continue
+        lin = _recorded(problem, parameter, critical.value, SCAN_MESH)
+        yield critical, lin, lin.null_vectors(1)[:, 0]
 
 
 def _recorded(problem: BoundaryValueProblem, parameter: str, value: float, mesh: np.ndarray) -> Linearization:
@@ -288,3 +311,34 @@ def _recorded(problem: BoundaryValueProblem, parameter: str, value: float, mesh:
     unknowns = np.array([trivial.unknowns[n] for n in problem.unknowns])
     return linearize(solution_from_states(held, mesh, trivial.states(mesh), unknowns),
                      steps=VARIATIONAL_STEPS, record=True)
+
+
+def first_order_mode(name: str, family: str, mode: int, alpha: float, radius: float = 1.0,
+                     chi3: float = 2.0 / 3.0, wavenumber_limit: float | None = None, points: int = 201):
+    """The lowest '+'-side critical twist of ``family`` n = ``mode`` of problem ``name`` at
+    ``alpha`` from the linearised problem, and its null mode as a displacement of the
+    centreline: (the helix's centreline (3, points), the first-order displacement (3, points)
+    scaled to a largest length of 1, the classified critical twist).  Used to draw the
+    families' first-order shapes (the paper's Figs. 4-6): helix + epsilon x displacement."""
+    problem, guess, parameter = _helix_problem(name, alpha, radius, chi3, 1.0)
+    tau0 = Helix(alpha=alpha, radius=radius).torsion
+    limit = wavenumber_limit if wavenumber_limit is not None else (mode + 1) / radius
+    start = problem.parameters[parameter]
+    for critical, lin, direction in _linearized_criticals(problem, parameter, start, 2 * tau0 + limit + 1.0 / radius,
+                                                          SCAN_SPACING / radius):
+        if lin is None:
+            continue
+        located = _classify("linearized", name, problem, parameter, critical.value, lin, direction,
+                            critical.kernel_dimension)
+        if (located.family, located.mode) != (family, mode):
+            continue
+        parameters = {**problem.parameters, parameter: critical.value}
+        trivial = problem.trivial(parameters)
+        t = np.linspace(T_START, T_END, points)
+        s, nu = parameters["L"] * t, trivial.unknowns["nu"]
+        y0, dy = trivial.states(t), lin.perturbation(direction, t)
+        step = FIRST_ORDER_STEP / np.abs(dy).max()
+        helix = positions(problem, y0, s, nu)
+        moved = (positions(problem, y0 + step * dy, s, nu) - positions(problem, y0 - step * dy, s, nu)) / (2 * step)
+        return helix, moved / np.linalg.norm(moved, axis=0).max(), located
+    raise ValueError(f"no critical twist of family {family} n = {mode} found for problem ({name}) at alpha = {alpha:.6g}")
