@@ -37,8 +37,9 @@ import numpy as np
 
 from rodbvp.bvp.problem import BoundaryValueProblem
 from rodbvp.bvp.solve import Solution, solve
+from rodbvp.continuation.accuracy import meet_accuracy, next_tolerance
 from rodbvp.continuation.analysis import analyse
-from rodbvp.continuation.arclength import continuation_problem, point_vector
+from rodbvp.continuation.arclength import ArclengthProblem, continuation_problem, point_vector
 from rodbvp.continuation.branch import BranchWriter, load_branch, load_solution, read_points
 from rodbvp.continuation.events import Bound, BranchPoint, DoubleKernel, Finding, Fold, user_events
 from rodbvp.continuation.measures import displacement, table_row
@@ -183,10 +184,15 @@ class Continuation:
         branch = Branch(next(self.ids) if branch_id is None else branch_id, self.parameter, scales, origin=origin,
                         reference=reference)
         first = self.analyse(start, initial_tangent, scales, orientation=direction)
+        first.tol = self.settings.tol
         for watcher in self._watchers:
             watcher.started(branch)
         if initial_tangent is not None:
+            # a switched branch starts at its BP, where no corrector is regular (its error is not
+            # estimated: the branch's first step is)
             first.tangent = initial_tangent / np.linalg.norm(initial_tangent)
+        else:
+            first = self._accurate(first, first, 0.0, scales)
         self._record(branch, self._labelled(first, "EP"), 0)
         return self._continue(branch, first, step=0, switched=initial_tangent is not None)
 
@@ -238,6 +244,8 @@ class Continuation:
             point.type = row["type"]
             point.label = int(row["label"]) if row["type"] else None
             point.kernel_dimension = int(row.get("kernel_dimension", 0) or 0)
+            point.tol = _stored_float(row.get("tol"), self.settings.tol)
+            point.error = _stored_float(row.get("error"), np.nan)
         branch = Branch(branch_id, self.parameter, scales, [before_point, current], origin=origin,
                         offset=int(before_row["point"]), reference=reference,
                         rows=[before_row.to_dict(), last_row.to_dict()])
@@ -279,13 +287,14 @@ class Continuation:
         s = self.settings
         scales = branch.scales
         ds = ds or current.ds or s.ds
+        tol = self._next_tol(current)
         last_step = s.max_steps
         bound, stops = self._limits()
         try:
             while step < last_step:
                 # 1-3: predict, correct, reject and halve, analyse
                 previous = branch.points[-2] if len(branch.points) >= 2 and branch.points[-1] is current else None
-                new, rejection = self._step(current, ds, scales, previous, switched)
+                new, rejection = self._step(current, ds, scales, previous, switched, tol)
                 if new is None:
                     ds *= s.shrink
                     if ds < s.ds_min:
@@ -331,9 +340,14 @@ class Continuation:
                                           f"{s.max_displacement:g} at {self.parameter} = {new.parameter:.10g}"
                                           if far else f"a stop_when condition at {self.parameter} = {new.parameter:.10g}")
                     break
-                # 7: record, grow
+                # 7: record, grow (the step and, with accuracy, the tolerance)
+                if s.adapt_tol and not new.error <= s.accuracy:
+                    self.warn(branch, f"the point at {self.parameter} = {new.parameter:.10g} has an estimated error "
+                                      f"{new.error:.2g} > accuracy = {s.accuracy:g} at tol = {new.tol:.2g}: raise "
+                                      "max_nodes, or ask for less")
                 self._record(branch, new, step)
                 current = new
+                tol = self._next_tol(new)
                 if new.solution.niter <= s.easy_iterations:
                     ds = min(ds * s.grow, s.ds_max)
             else:
@@ -344,24 +358,52 @@ class Continuation:
                 watcher.finished(branch)
         return branch
 
-    def _step(self, current: Point, ds: float, scales: BranchScales, previous: Point | None,
-              switched: bool = False) -> tuple[Point | None, str]:
-        """One predictor-corrector step: (the analysed new point, "") or (None, why not).  A
-        switched branch has left the trivial branch by construction: ``stay_on_trivial`` is
-        not applied to it."""
+    def _next_tol(self, point: Point) -> float:
+        """The corrector tolerance of the step after ``point``: with adapt_tol the one its
+        estimated error asks for, else tol (:func:`~rodbvp.continuation.accuracy.next_tolerance`)."""
         s = self.settings
-        solution = correct(self.extended, current, current.tangent, ds, scales, s.tol, s.max_nodes,
+        if not s.adapt_tol:
+            return s.tol
+        tol = point.tol if np.isfinite(point.tol) else s.tol
+        return next_tolerance(tol, point.error, s.accuracy) if np.isfinite(point.error) else tol
+
+    def _accurate(self, new: Point, origin: Point, ds: float, scales: BranchScales) -> Point:
+        """``new`` (the corrector at ``ds`` along ``origin``'s tangent) with adapt_tol: with its
+        estimated error, corrected again at a tighter tolerance where that exceeds the accuracy
+        (and re-analysed)."""
+        s = self.settings
+        if not s.adapt_tol:
+            return new
+        problem = ArclengthProblem(self.extended, origin.u, scales.weights * origin.tangent, ds)
+        solution, tol, error = meet_accuracy(problem, new.solution, new.tol, scales, s.accuracy, s.max_nodes)
+        if solution is not new.solution:
+            solution.problem = self.extended
+            refined = self.analyse(solution, new.tangent, scales)
+            refined.ds, refined.type, refined.label = new.ds, new.type, new.label
+            new = refined
+        new.tol, new.error = tol, error
+        return new
+
+    def _step(self, current: Point, ds: float, scales: BranchScales, previous: Point | None,
+              switched: bool = False, tol: float | None = None) -> tuple[Point | None, str]:
+        """One predictor-corrector step at the corrector tolerance ``tol`` (default: tol):
+        (the analysed new point, "") or (None, why not).  A switched branch has left the trivial
+        branch by construction: ``stay_on_trivial`` is not applied to it."""
+        s = self.settings
+        tol = s.tol if tol is None else tol
+        solution = correct(self.extended, current, current.tangent, ds, scales, tol, s.max_nodes,
                            previous=previous)
         if not solution.converged:
             return None, solution.failure
         new = self.analyse(solution, current.tangent, scales)
+        new.tol = tol
         if switched and current.type == "EP" and current.ds == 0.0:
             # the first step of a switched branch starts along the kernel direction transverse to
             # the parent branch, which is the new branch's tangent only at a pitchfork (at a
             # transcritical point the new tangent leans along the parent's, by an angle set by
             # second derivatives): the corrector on the hyperplane across that direction lands
             # on the new branch, and the turn and offset checks start from its own tangent
-            return new, ""
+            return self._accurate(new, current, ds, scales), ""
         turn = np.arccos(np.clip(new.tangent @ current.tangent, -1.0, 1.0))
         if turn > s.max_turn:
             return None, f"the tangent turns by {turn:.3g} rad > max_turn = {s.max_turn:g} in one step"
@@ -374,7 +416,7 @@ class Continuation:
             if distance > TRIVIAL_FACTOR * s.tol:
                 return None, (f"the corrector left the trivial branch (distance {distance:.3g} > "
                               f"{TRIVIAL_FACTOR * s.tol:.3g})")
-        return new, ""
+        return self._accurate(new, current, ds, scales), ""
 
     def _detectors(self) -> list:
         s = self.settings
@@ -482,3 +524,12 @@ class Continuation:
         branch.rows[-1] = row
         for watcher in self._watchers:
             watcher.marked(branch, point, row)
+
+
+def _stored_float(value, default: float) -> float:
+    """A number read back from a points.csv row ("" or missing: ``default``)."""
+    try:
+        number = float(value)
+    except (TypeError, ValueError):
+        return default
+    return number if np.isfinite(number) else default

@@ -102,5 +102,6 @@ def table_row(branch, point, step: int, index: int, problem: BoundaryValueProble
             "amplitude": amplitude(sol, problem, branch.reference), "displacement": displacement(sol, problem),
             **{name: fn(sol) for name, fn in layout_measures(problem.equations.layout).items()},
             "bp_test": point.bp_test, "sigma_min": point.sigma_min, "lp_test": point.lp_test,
-            "kernel_dimension": point.kernel_dimension, "niter": sol.niter, **point.events,
+            "kernel_dimension": point.kernel_dimension, "niter": sol.niter, "tol": point.tol,
+            "error": point.error if np.isfinite(point.error) else "", **point.events,
             "bracket_low": bracket[0], "bracket_high": bracket[1]}

@@ -48,6 +48,11 @@ class Point:
     kernel_dimension: int = 0
     events: dict[str, float] = field(default_factory=dict)
     linearization: Linearization | None = None
+    #: the tolerance its corrector was solved at
+    tol: float = np.nan
+    #: its estimated relative error in the loads and parameters (with ``accuracy``;
+    #: :mod:`rodbvp.continuation.accuracy`), else nan
+    error: float = np.nan
 
     @property
     def u(self) -> np.ndarray:

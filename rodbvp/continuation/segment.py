@@ -8,8 +8,8 @@ on the segment is solved on **one frozen mesh** (:func:`rodbvp.bvp.solve.solve` 
 mesh refinement adds between trials (which made Brent's iterates wander at the level of the
 corrector tolerance), and a root can be located to a tolerance far below that level.
 
-The mesh is the finer of the two end meshes (both met the branch tolerance); where special
-points are located at a tighter tolerance than the branch (``locate_tol``), the end point is
+The mesh is the finer of the two end meshes (both met the tolerance they were corrected at);
+where special points are located at a tighter tolerance (``locate_tol``), the end point is
 first re-solved at that tolerance on an adaptive mesh, and that mesh is frozen.
 
 The correctors start from the cubic Hermite interpolant in delta of the two end points and
@@ -53,6 +53,9 @@ class Segment:
         self.origin, self.end, self.length = origin, end, float(length)
         self._cache: dict[float, Point] = {0.0: origin}
         self._mesh: np.ndarray | None = None
+        #: the tolerance the end points met, and the one the segment's correctors meet
+        self.points_tol = min((t for t in (origin.tol, end.tol) if np.isfinite(t)), default=settings.tol)
+        self.tol = settings.location_tol(origin.tol, end.tol)
 
     @property
     def xtol(self) -> float:
@@ -65,10 +68,10 @@ class Segment:
             s = self.settings
             finer = max((self.origin.solution, self.end.solution), key=lambda sol: sol.t.size)
             self._mesh = finer.t
-            if s.location_tol < s.tol:
+            if self.tol < self.points_tol:
                 tight = ArclengthProblem(self.extended, self.origin.u, self.scales.weights * self.origin.tangent,
                                          self.length)
-                refined = solve(tight, self.end.solution, tol=s.location_tol, max_nodes=s.max_nodes)
+                refined = solve(tight, self.end.solution, tol=self.tol, max_nodes=s.max_nodes)
                 if refined.converged:
                     self._mesh = refined.t
         return self._mesh
@@ -97,13 +100,13 @@ class Segment:
         if delta not in self._cache:
             s = self.settings
             solution = correct(self.extended, self.origin, self.origin.tangent, delta, self.scales,
-                               s.location_tol, s.max_nodes, guess=self.predicted(delta),
+                               self.tol, s.max_nodes, guess=self.predicted(delta),
                                newton_tol=NEWTON_ROUNDOFF_TOL)
             if not solution.converged:
                 raise RuntimeError(solution.failure)
             point = analyse(solution, self.scales, s.variational_steps, self.origin.tangent, events=s.event_measures,
                             record=False)
-            point.ds = delta
+            point.ds, point.tol = delta, self.tol
             self._cache[delta] = point
         return self._cache[delta]
 
@@ -115,7 +118,7 @@ class Segment:
             return trial
         point = analyse(trial.solution, self.scales, self.settings.variational_steps, self.origin.tangent,
                         events=self.settings.event_measures)
-        point.ds = float(delta)
+        point.ds, point.tol = float(delta), self.tol
         return point
 
     def interpolated(self, deltas: np.ndarray, delta: float) -> Point:
@@ -127,10 +130,10 @@ class Segment:
         y = sum(w * pt.solution.y for w, pt in zip(weights, points))
         p = sum(w * pt.solution.p for w, pt in zip(weights, points))
         solution = Solution(self.extended, points[0].solution.t, y, p, message="interpolated on the segment")
-        solution.diagnostics = check(solution, self.settings.location_tol)
+        solution.diagnostics = check(solution, self.tol)
         point = analyse(solution, self.scales, self.settings.variational_steps, self.origin.tangent,
                         events=self.settings.event_measures)
-        point.ds = float(delta)
+        point.ds, point.tol = float(delta), self.tol
         return point
 
     def offset_of(self, point: Point) -> float:

@@ -42,11 +42,19 @@ class ContinuationSettings:
     ds_max: float = 0.5
     max_steps: int = 100
     bounds: tuple[float, float] = (-np.inf, np.inf)
-    #: solve_bvp's tolerance along the branch (its relative collocation residual)
-    tol: float = 1e-8
-    #: tolerance of the correctors that locate special points (None: tol); tighter than
-    #: tol buys precision where it matters without paying for it at every step
+    #: solve_bvp's tolerance (its relative collocation residual): the first corrector's, or
+    #: with adapt_tol False every corrector's
+    tol: float = 1e-6
+    #: tolerance of the correctors that locate special points (None: the tolerance of the
+    #: segment's points); tighter buys precision where it matters without paying for it at
+    #: every step
     locate_tol: float | None = None
+    #: the relative error of the loads and parameters of every point of the branch: each
+    #: point's error is estimated and the corrector tolerance chosen from it along the branch,
+    #: starting from tol (:mod:`rodbvp.continuation.accuracy`)
+    accuracy: float = 1e-8
+    #: choose the corrector tolerance to meet ``accuracy`` (False: tol throughout, no estimate)
+    adapt_tol: bool = True
     max_nodes: int = DEFAULT_MAX_NODES
     grow: float = 1.5
     shrink: float = 0.5
@@ -83,7 +91,7 @@ class ContinuationSettings:
     stop_when: Sequence[Callable[[Solution], bool]] = ()
 
     def __post_init__(self) -> None:
-        for name in ("ds", "ds_min", "ds_max", "tol"):
+        for name in ("ds", "ds_min", "ds_max", "tol", "accuracy"):
             _finite_positive(name, getattr(self, name))
         if self.locate_tol is not None:
             _finite_positive("locate_tol", self.locate_tol)
@@ -131,7 +139,10 @@ class ContinuationSettings:
     def terminal_event_names(self) -> tuple[str, ...]:
         return tuple(self.terminal_events) + ((CONTACT_EVENT,) if self.contact_thickness is not None else ())
 
-    @property
-    def location_tol(self) -> float:
-        """The tolerance of the correctors that locate special points."""
-        return self.tol if self.locate_tol is None else self.locate_tol
+    def location_tol(self, *point_tols: float) -> float:
+        """The tolerance of the correctors that locate special points between points corrected
+        at ``point_tols``: locate_tol, else the tightest of them (else tol)."""
+        if self.locate_tol is not None:
+            return self.locate_tol
+        known = [t for t in point_tols if np.isfinite(t)]
+        return min(known) if known else self.tol

@@ -108,12 +108,19 @@ def correct(extended: BoundaryValueProblem, origin: Point, direction: np.ndarray
     nodes = min(max_nodes, MESH_GROWTH_LIMIT * guess[0].size)
     solution = solve(problem, guess, tol=tol, max_nodes=nodes, fixed_mesh=fixed, newton_tol=newton_tol)
     if solution.converged and not fixed:
-        polished = solve(problem, solution, tol=tol, fixed_mesh=True, newton_tol=NEWTON_ROUNDOFF_TOL)
-        if polished.converged:
-            polished.niter = solution.niter  # the step control reads the corrector's effort
-            solution = polished
+        solution = polished(problem, solution, tol)
     solution.problem = extended
     return solution
+
+
+def polished(problem: ArclengthProblem, solution: Solution, tol: float) -> Solution:
+    """``solution`` solved again on its own mesh with Newton to round-off
+    (NEWTON_ROUNDOFF_TOL), keeping the corrector's iteration count; itself if that fails."""
+    result = solve(problem, solution, tol=tol, fixed_mesh=True, newton_tol=NEWTON_ROUNDOFF_TOL)
+    if not result.converged:
+        return solution
+    result.niter = solution.niter  # the step control reads the corrector's effort
+    return result
 
 
 def step_offset(origin: Point, new: Point, direction: np.ndarray, ds: float,

@@ -74,6 +74,11 @@ _COLUMNS = [
     Column("lp_test", "", "", "fold test: the parameter component of the unit tangent"),
     Column("kernel_dimension", "", "", "dimension of the kernel at a located BP (2: symmetry-induced double kernel)"),
     Column("niter", "", "", "corrector iterations of solve_bvp at the point"),
+    Column("tol", "", "", "the collocation tolerance the point's corrector was solved at (with `adapt_tol`: "
+                          "chosen along the branch)"),
+    Column("error", "", "1", "with `adapt_tol`: the point's estimated relative error in the loads and parameters "
+                             "(Richardson against the corrector on every other node; empty at located special points, which meet "
+                             "their segment's tolerance on the finer of its end meshes)"),
     Column("bracket_low", "", "", "special points: parameter at the start of the segment it was detected on"),
     Column("bracket_high", "", "", "special points: parameter at the end of that segment"),
     Column("contact", "", "length", "with contact_thickness: the smallest gap between non-neighbouring points of "
@@ -103,7 +108,7 @@ OUTPUT_FILES = (
 #: Measures of the shape that every row has after the parameters.
 SHAPE_COLUMNS = ("amplitude", "displacement")
 #: Columns of the analysis that every row has after the measures.
-TEST_COLUMNS = ("bp_test", "sigma_min", "lp_test", "kernel_dimension", "niter")
+TEST_COLUMNS = ("bp_test", "sigma_min", "lp_test", "kernel_dimension", "niter", "tol", "error")
 BRACKET_COLUMNS = ("bracket_low", "bracket_high")
 
 

@@ -348,8 +348,14 @@ SETTING_KEYS: dict[str, tuple[ValueType, str]] = {
     "max_steps": (WHOLE, "steps of the branch at most (MAX_STEPS ends it with an EP)"),
     "bounds": (Interval(), "the parameter range; a branch ends at a bound with a located EP. "
                            "It must contain the start of the continuation parameter"),
-    "tol": (POSITIVE, "collocation tolerance of solve_bvp along the branch"),
-    "locate_tol": (POSITIVE, "tolerance of the correctors that locate special points (default: tol)"),
+    "tol": (POSITIVE, "collocation tolerance of solve_bvp: the first corrector's (with adapt_tol = false: every "
+                      "corrector's)"),
+    "locate_tol": (POSITIVE, "tolerance of the correctors that locate special points (default: that of the "
+                             "segment's points)"),
+    "accuracy": (POSITIVE, "relative error of the loads and parameters of every point (the `error` column): the "
+                           "tolerance is chosen along the branch to meet it"),
+    "adapt_tol": (Boolean(), "choose the tolerance from each point's estimated error to meet `accuracy` "
+                             "(false: `tol` throughout)"),
     "max_nodes": (Number(lower=5, integer=True), "mesh nodes at most"),
     "grow": (Number(lower=1.0, lower_open=True, words="a finite number > 1"), "step growth after an easy step"),
     "shrink": (Number(lower=0.0, upper=1.0, lower_open=True, upper_open=True, words="a number in (0, 1)"),

@@ -1,0 +1,107 @@
+"""The accuracy policy: continue at the corrector tolerance that gives the loads the accuracy
+asked for (``ContinuationSettings.accuracy``, with ``adapt_tol``, the default).
+
+solve_bvp controls a residual (the collocation residual relative to the states, per mesh
+interval), a number a user cannot read off the mechanics; what a user asks for is an error in
+the loads and in the twist.  With ``adapt_tol``, every accepted point carries an **estimate
+of its error**, and the tolerance of the next corrector is chosen from it:
+
+* **the estimate** (Richardson): the same corrector -- the same arclength condition -- is
+  solved again on the point's mesh with every other node removed, with Newton to round-off.
+  solve_bvp's collocation (Lobatto IIIA, three stages) is of order COLLOCATION_ORDER = 4 at the
+  mesh nodes, and the parameters are global unknowns of the same system, so halving a mesh in
+  the asymptotic range multiplies their error by 2^4.  solve_bvp's meshes are graded and not
+  always in that range: on the buckled elastica (exact: elliptic integrals) the estimate with
+  2^4 - 1 came out up to 2.2 times below the distance of the points from the exact branch.  The
+  error of the point is therefore taken as the difference of the two over 2^ESTIMATE_ORDER - 1
+  with ESTIMATE_ORDER = RESIDUAL_ORDER, the safe side of that range.  What is compared is u = (y(-L/2), p): the loads at the first end (its internal
+  force and moment, through the curvatures) and every unknown parameter, the continuation
+  parameter among them, each relative to its size (at least the branch's scale of it,
+  :class:`~rodbvp.continuation.points.BranchScales`);
+* **the tolerance**: the residual is O(h^3) where the error is O(h^4), so the error goes as
+  tol^(4/3), and the next tolerance is tol (target / error)^(3/4) with the target a
+  ACCURACY_SAFETY-th of ``accuracy``, moved by at most TOL_CHANGE per point and kept in
+  TOL_RANGE.  A point whose estimate exceeds ``accuracy`` is corrected again at the tighter
+  tolerance (ACCURACY_RETRIES times at most; then it is kept, with a branch warning).
+
+On a branch that the discretisation represents exactly (a helix or a straight rod in their
+frames) the estimate is round-off and the tolerance rises to TOL_RANGE's upper end: the
+corrector's Newton iterations are cheap there, and the accepted points are polished to
+round-off anyway (:data:`~rodbvp.continuation.step.NEWTON_ROUNDOFF_TOL`).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from rodbvp.bvp.solve import Solution, solve
+from rodbvp.continuation.arclength import ArclengthProblem, point_vector
+from rodbvp.continuation.points import BranchScales
+from rodbvp.continuation.step import NEWTON_ROUNDOFF_TOL, polished
+
+#: Order of solve_bvp's collocation at the mesh nodes (and of its unknown parameters).
+COLLOCATION_ORDER = 4
+#: Order of the residual solve_bvp controls (its tolerance scales as h^3).
+RESIDUAL_ORDER = 3
+#: The order the error estimate assumes between a mesh and its halving (module docstring).
+ESTIMATE_ORDER = RESIDUAL_ORDER
+#: The tolerance aims at accuracy / ACCURACY_SAFETY, so that the next point, a little
+#: further along, still meets ``accuracy``.
+ACCURACY_SAFETY = 4.0
+#: The factor by which the tolerance may change from one point to the next.
+TOL_CHANGE = 10.0
+#: The tolerances the policy chooses from: solve_bvp's meshes grow as tol^(-1/3), so 1e-10
+#: already takes ~20x the nodes of 1e-6; above 1e-4 the solution checks (CHECK_FACTOR x tol)
+#: would no longer mean anything.
+TOL_RANGE = (1e-10, 1e-4)
+#: Corrections of one point at tighter tolerances before it is kept above ``accuracy``.
+ACCURACY_RETRIES = 3
+
+
+def coarse_mesh(t: np.ndarray) -> np.ndarray:
+    """Every other node of ``t``, both ends kept."""
+    coarse = t[::2]
+    return coarse if coarse[-1] == t[-1] else np.append(coarse, t[-1])
+
+
+def error_estimate(problem: ArclengthProblem, solution: Solution, scales: BranchScales, tol: float) -> float:
+    """The estimated relative error of ``solution`` (a corrector of ``problem`` at ``tol``) in
+    u = (y(-L/2), p): its difference from the corrector on the coarse mesh over
+    2^ESTIMATE_ORDER - 1 (inf when the coarse corrector fails)."""
+    mesh = coarse_mesh(solution.t)
+    # the checks of the coarse corrector allow its larger residual (2^RESIDUAL_ORDER times)
+    coarse = solve(problem, (mesh, solution(mesh), solution.p), tol=tol * 2 ** RESIDUAL_ORDER, fixed_mesh=True,
+                   newton_tol=NEWTON_ROUNDOFF_TOL)
+    if not coarse.converged:
+        return np.inf
+    fine_u, coarse_u = point_vector(solution.y, solution.p), point_vector(coarse.y, coarse.p)
+    size = np.maximum(np.abs(fine_u), 1.0 / scales.weights)
+    return float(np.max(np.abs(fine_u - coarse_u) / size) / (2 ** ESTIMATE_ORDER - 1))
+
+
+def next_tolerance(tol: float, error: float, accuracy: float) -> float:
+    """The corrector tolerance after a point of estimated ``error`` corrected at ``tol``."""
+    target = accuracy / ACCURACY_SAFETY
+    if not error >= 0.0:  # nan: no estimate
+        error = np.inf
+    factor = TOL_CHANGE if error == 0.0 else (target / error) ** (RESIDUAL_ORDER / COLLOCATION_ORDER)
+    factor = float(np.clip(factor, 1.0 / TOL_CHANGE, TOL_CHANGE))
+    return float(np.clip(tol * factor, *TOL_RANGE))
+
+
+def meet_accuracy(problem: ArclengthProblem, solution: Solution, tol: float, scales: BranchScales,
+                  accuracy: float, max_nodes: int) -> tuple[Solution, float, float]:
+    """(the solution, the tolerance it was corrected at, its estimated error): ``solution``
+    (a corrector of ``problem`` at ``tol``) itself when its error is within ``accuracy``, else
+    corrected again from it at tighter tolerances (ACCURACY_RETRIES at most, adaptive mesh)."""
+    error = error_estimate(problem, solution, scales, tol)
+    for _ in range(ACCURACY_RETRIES):
+        if error <= accuracy or tol <= TOL_RANGE[0]:
+            break
+        tighter = max(min(next_tolerance(tol, error, accuracy), tol / ACCURACY_SAFETY), TOL_RANGE[0])
+        refined = solve(problem, solution, tol=tighter, max_nodes=max_nodes)
+        if not refined.converged:
+            break
+        solution, tol = polished(problem, refined, tighter), tighter
+        error = error_estimate(problem, solution, scales, tol)
+    return solution, tol, error

@@ -1,0 +1,86 @@
+"""The accuracy policy: a branch continued at ``accuracy`` has every stored point within it of
+the exact branch, and its branch points within 1e-8, at a corrector tolerance the policy
+chooses (the pinned elastica, whose buckled branch is known in closed form: sqrt(P) L =
+2 K(sin(theta0/2)))."""
+
+import numpy as np
+import pytest
+
+from rodbvp.continuation import Continuation, ContinuationSettings
+from rodbvp.continuation.accuracy import TOL_RANGE, coarse_mesh
+from rodbvp.problems.straight_rod import elastica_load, elastica_pinned
+
+#: The pinned elastica's ends touch at this load on its first buckled branch (elliptic
+#: integrals: K(k) with 2E(k) = K(k), P = 4 K^2).
+ENDS_TOUCH = 21.5490874435
+#: theta0 steps of the central difference of log P(theta0).
+SLOPE_STEP = 1e-6
+
+
+def _distance_from_exact(load: float, end_rotation: float) -> float:
+    """Relative distance of (theta0, P) from the exact buckled branch, normal to it in the
+    (theta0, log P) plane."""
+    theta = abs(end_rotation)
+    slope = (np.log(elastica_load(theta + SLOPE_STEP)) - np.log(elastica_load(theta - SLOPE_STEP))) / (2 * SLOPE_STEP)
+    return abs(load / elastica_load(theta) - 1.0) / np.hypot(1.0, slope)
+
+
+@pytest.fixture(scope="module", params=[1e-6, 1e-8])
+def buckled(request):
+    accuracy = request.param
+    problem, guess = elastica_pinned(0.0, nodes=101)
+    settings = ContinuationSettings(ds=1.0, ds_max=5.0, max_steps=40, bounds=(-1.0, 50.0), accuracy=accuracy)
+    engine = Continuation(problem, "P", settings)
+    straight = engine.run(engine.start_point(guess))
+    engine.settings = ContinuationSettings(ds=1.0, ds_max=3.0, max_steps=80, bounds=(0.0, 70.0), accuracy=accuracy)
+    return accuracy, straight, engine.switch(straight, straight.of_type("BP")[0], senses=(1.0,))[0]
+
+
+def test_every_stored_point_meets_the_accuracy(buckled):
+    accuracy, _, branch = buckled
+    frame = branch.frame
+    # the regular points off the BP (its theta0 is 0); the located points carry no estimate
+    rows = frame[(frame["value"] > np.pi ** 2 + 1e-6) & (frame["type"] == "")]
+    assert len(rows) > 20
+    distances = [_distance_from_exact(P, theta) for P, theta in zip(rows["value"], rows["end_rotation"])]
+    assert max(distances) <= accuracy
+    # the estimate is not below the error it estimates by more than a factor two anywhere
+    estimates = rows["error"].astype(float).to_numpy()
+    assert np.all(estimates >= 0.5 * np.array(distances))
+    assert not branch.warnings
+    located = frame[frame["type"] != ""]
+    assert max(_distance_from_exact(P, theta) for P, theta in zip(located["value"], located["end_rotation"])
+               if P > np.pi ** 2 + 1e-6) <= accuracy
+
+
+def test_the_tolerance_follows_the_accuracy(buckled):
+    """The tolerance is chosen, not fixed: it rises on the straight rod (exact on any mesh) and
+    settles, on the buckled branch, where the error meets the accuracy."""
+    accuracy, straight, branch = buckled
+    assert straight.frame["tol"].max() == TOL_RANGE[1]
+    tols = branch.frame["tol"].astype(float)
+    assert tols.nunique() > 1 and TOL_RANGE[0] <= tols.min() and tols.max() <= TOL_RANGE[1]
+
+
+def test_branch_points_within_1e8(buckled):
+    accuracy, straight, branch = buckled
+    euler = np.pi ** 2 * np.array([1.0, 4.0])
+    assert np.allclose([bp.parameter for bp in straight.of_type("BP")], euler, rtol=1e-8, atol=0)
+    touching = [bp.parameter for bp in branch.of_type("BP")]
+    assert len(touching) == 1 and touching[0] == pytest.approx(ENDS_TOUCH, rel=1e-8)
+
+
+def test_fixed_tolerance_without_adapt_tol():
+    problem, guess = elastica_pinned(0.0, nodes=101)
+    settings = ContinuationSettings(ds=1.0, ds_max=5.0, max_steps=5, tol=1e-7, adapt_tol=False)
+    engine = Continuation(problem, "P", settings)
+    frame = engine.run(engine.start_point(guess)).frame
+    assert set(frame["tol"]) == {1e-7} and set(frame["error"]) == {""}
+
+
+@pytest.mark.parametrize("nodes", [5, 6, 41])
+def test_coarse_mesh_keeps_both_ends(nodes):
+    t = np.linspace(-0.5, 0.5, nodes)
+    coarse = coarse_mesh(t)
+    assert coarse[0] == t[0] and coarse[-1] == t[-1] and np.all(np.isin(coarse, t))
+    assert coarse.size == (nodes + 1) // 2 + (nodes % 2 == 0)
