@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 from rodbvp.continuation import Continuation, ContinuationSettings
-from rodbvp.continuation.accuracy import TOL_RANGE, coarse_mesh
+from rodbvp.continuation.accuracy import TIGHTEST_TOL, coarse_mesh
 from rodbvp.problems.straight_rod import elastica_load, elastica_pinned
 
 #: The pinned elastica's ends touch at this load on its first buckled branch (elliptic
@@ -54,12 +54,15 @@ def test_every_stored_point_meets_the_accuracy(buckled):
 
 
 def test_the_tolerance_follows_the_accuracy(buckled):
-    """The tolerance is chosen, not fixed: it rises on the straight rod (exact on any mesh) and
-    settles, on the buckled branch, where the error meets the accuracy."""
+    """The tolerance is chosen, not fixed: it stays at tol on the straight rod (exact on any
+    mesh) and settles, on the buckled branch, where the error meets the accuracy."""
     accuracy, straight, branch = buckled
-    assert straight.frame["tol"].max() == TOL_RANGE[1]
+    loosest = straight.frame["tol"].astype(float)
+    assert (loosest[straight.frame["type"] == ""] == ContinuationSettings().tol).all()
     tols = branch.frame["tol"].astype(float)
-    assert tols.nunique() > 1 and TOL_RANGE[0] <= tols.min() and tols.max() <= TOL_RANGE[1]
+    assert TIGHTEST_TOL <= tols.min() and tols.max() <= ContinuationSettings().tol
+    if accuracy < ContinuationSettings().tol:  # asked for more than the loosest corrector gives
+        assert tols.nunique() > 1 and tols.min() < ContinuationSettings().tol
 
 
 def test_branch_points_within_1e8(buckled):

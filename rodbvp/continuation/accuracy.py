@@ -20,14 +20,17 @@ of its error**, and the tolerance of the next corrector is chosen from it:
   :class:`~rodbvp.continuation.points.BranchScales`);
 * **the tolerance**: the residual is O(h^3) where the error is O(h^4), so the error goes as
   tol^(4/3), and the next tolerance is tol (target / error)^(3/4) with the target a
-  ACCURACY_SAFETY-th of ``accuracy``, moved by at most TOL_CHANGE per point and kept in
-  TOL_RANGE.  A point whose estimate exceeds ``accuracy`` is corrected again at the tighter
+  ACCURACY_SAFETY-th of ``accuracy``, moved by at most TOL_CHANGE per point and kept between
+  TIGHTEST_TOL and ``tol`` (the first corrector's tolerance is the loosest).  A point whose estimate exceeds ``accuracy`` is corrected again at the tighter
   tolerance (ACCURACY_RETRIES times at most; then it is kept, with a branch warning).
 
 On a branch that the discretisation represents exactly (a helix or a straight rod in their
-frames) the estimate is round-off and the tolerance rises to TOL_RANGE's upper end: the
-corrector's Newton iterations are cheap there, and the accepted points are polished to
-round-off anyway (:data:`~rodbvp.continuation.step.NEWTON_ROUNDOFF_TOL`).
+frames) the estimate is round-off and the tolerance stays at ``tol``: the accepted points are
+polished to round-off anyway (:data:`~rodbvp.continuation.step.NEWTON_ROUNDOFF_TOL`).  Looser
+than that would buy nothing there and costs near branch points: measured on the helix of
+alpha = 0.04 (problem (a)), correctors at 1e-4 converged off the helix next to its family III
+BP and the located BP moved by 3e-8.  The special points themselves are located by correctors
+at ``accuracy`` at most (:meth:`~rodbvp.continuation.settings.ContinuationSettings.location_tol`).
 """
 
 from __future__ import annotations
@@ -50,10 +53,9 @@ ESTIMATE_ORDER = RESIDUAL_ORDER
 ACCURACY_SAFETY = 4.0
 #: The factor by which the tolerance may change from one point to the next.
 TOL_CHANGE = 10.0
-#: The tolerances the policy chooses from: solve_bvp's meshes grow as tol^(-1/3), so 1e-10
-#: already takes ~20x the nodes of 1e-6; above 1e-4 the solution checks (CHECK_FACTOR x tol)
-#: would no longer mean anything.
-TOL_RANGE = (1e-10, 1e-4)
+#: The tightest tolerance the policy chooses: solve_bvp's meshes grow as tol^(-1/3), so 1e-10
+#: already takes ~20x the nodes of 1e-6 (the loosest is the settings' tol).
+TIGHTEST_TOL = 1e-10
 #: Corrections of one point at tighter tolerances before it is kept above ``accuracy``.
 ACCURACY_RETRIES = 3
 
@@ -79,14 +81,15 @@ def error_estimate(problem: ArclengthProblem, solution: Solution, scales: Branch
     return float(np.max(np.abs(fine_u - coarse_u) / size) / (2 ** ESTIMATE_ORDER - 1))
 
 
-def next_tolerance(tol: float, error: float, accuracy: float) -> float:
-    """The corrector tolerance after a point of estimated ``error`` corrected at ``tol``."""
+def next_tolerance(tol: float, error: float, accuracy: float, loosest: float) -> float:
+    """The corrector tolerance after a point of estimated ``error`` corrected at ``tol``, in
+    [TIGHTEST_TOL, ``loosest``]."""
     target = accuracy / ACCURACY_SAFETY
     if not error >= 0.0:  # nan: no estimate
         error = np.inf
     factor = TOL_CHANGE if error == 0.0 else (target / error) ** (RESIDUAL_ORDER / COLLOCATION_ORDER)
     factor = float(np.clip(factor, 1.0 / TOL_CHANGE, TOL_CHANGE))
-    return float(np.clip(tol * factor, *TOL_RANGE))
+    return float(np.clip(tol * factor, TIGHTEST_TOL, max(loosest, TIGHTEST_TOL)))
 
 
 def meet_accuracy(problem: ArclengthProblem, solution: Solution, tol: float, scales: BranchScales,
@@ -96,9 +99,9 @@ def meet_accuracy(problem: ArclengthProblem, solution: Solution, tol: float, sca
     corrected again from it at tighter tolerances (ACCURACY_RETRIES at most, adaptive mesh)."""
     error = error_estimate(problem, solution, scales, tol)
     for _ in range(ACCURACY_RETRIES):
-        if error <= accuracy or tol <= TOL_RANGE[0]:
+        if error <= accuracy or tol <= TIGHTEST_TOL:
             break
-        tighter = max(min(next_tolerance(tol, error, accuracy), tol / ACCURACY_SAFETY), TOL_RANGE[0])
+        tighter = max(min(next_tolerance(tol, error, accuracy, tol), tol / ACCURACY_SAFETY), TIGHTEST_TOL)
         refined = solve(problem, solution, tol=tighter, max_nodes=max_nodes)
         if not refined.converged:
             break

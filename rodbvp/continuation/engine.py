@@ -365,7 +365,7 @@ class Continuation:
         if not s.adapt_tol:
             return s.tol
         tol = point.tol if np.isfinite(point.tol) else s.tol
-        return next_tolerance(tol, point.error, s.accuracy) if np.isfinite(point.error) else tol
+        return next_tolerance(tol, point.error, s.accuracy, s.tol) if np.isfinite(point.error) else tol
 
     def _accurate(self, new: Point, origin: Point, ds: float, scales: BranchScales) -> Point:
         """``new`` (the corrector at ``ds`` along ``origin``'s tangent) with adapt_tol: with its

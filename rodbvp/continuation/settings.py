@@ -42,12 +42,11 @@ class ContinuationSettings:
     ds_max: float = 0.5
     max_steps: int = 100
     bounds: tuple[float, float] = (-np.inf, np.inf)
-    #: solve_bvp's tolerance (its relative collocation residual): the first corrector's, or
-    #: with adapt_tol False every corrector's
+    #: solve_bvp's tolerance (its relative collocation residual): the first corrector's and,
+    #: with adapt_tol, the loosest; with adapt_tol False every corrector's
     tol: float = 1e-6
-    #: tolerance of the correctors that locate special points (None: the tolerance of the
-    #: segment's points); tighter buys precision where it matters without paying for it at
-    #: every step
+    #: tolerance of the correctors that locate special points (None: the tightest of the
+    #: segment's points' tolerances and, with adapt_tol, ``accuracy``)
     locate_tol: float | None = None
     #: the relative error of the loads and parameters of every point of the branch: each
     #: point's error is estimated and the corrector tolerance chosen from it along the branch,
@@ -141,8 +140,9 @@ class ContinuationSettings:
 
     def location_tol(self, *point_tols: float) -> float:
         """The tolerance of the correctors that locate special points between points corrected
-        at ``point_tols``: locate_tol, else the tightest of them (else tol)."""
+        at ``point_tols``: locate_tol, else the tightest of them, of tol and, with adapt_tol,
+        of ``accuracy`` (the located points are where the branch's accuracy matters most)."""
         if self.locate_tol is not None:
             return self.locate_tol
-        known = [t for t in point_tols if np.isfinite(t)]
-        return min(known) if known else self.tol
+        known = [t for t in point_tols if np.isfinite(t)] + [self.tol] + ([self.accuracy] if self.adapt_tol else [])
+        return min(known)

@@ -348,10 +348,10 @@ SETTING_KEYS: dict[str, tuple[ValueType, str]] = {
     "max_steps": (WHOLE, "steps of the branch at most (MAX_STEPS ends it with an EP)"),
     "bounds": (Interval(), "the parameter range; a branch ends at a bound with a located EP. "
                            "It must contain the start of the continuation parameter"),
-    "tol": (POSITIVE, "collocation tolerance of solve_bvp: the first corrector's (with adapt_tol = false: every "
-                      "corrector's)"),
-    "locate_tol": (POSITIVE, "tolerance of the correctors that locate special points (default: that of the "
-                             "segment's points)"),
+    "tol": (POSITIVE, "collocation tolerance of solve_bvp: the first corrector's and the loosest (with "
+                      "adapt_tol = false: every corrector's)"),
+    "locate_tol": (POSITIVE, "tolerance of the correctors that locate special points (default: the tightest of "
+                             "the segment's points', tol's and, with adapt_tol, accuracy)"),
     "accuracy": (POSITIVE, "relative error of the loads and parameters of every point (the `error` column): the "
                            "tolerance is chosen along the branch to meet it"),
     "adapt_tol": (Boolean(), "choose the tolerance from each point's estimated error to meet `accuracy` "

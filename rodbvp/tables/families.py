@@ -81,8 +81,12 @@ FIRST_ORDER_STEP = 1e-6
 #: scaled coordinates, can be tiny (its mode lives in the small curvature rows), so a long step
 #: can land on it unseen by the jump check (seen for problem (c) at alpha = pi/64 with steps of
 #: 0.5 and the tangent predictor); the distance from the exact helix sees it, and the quadratic
-#: predictor (exact on the helix branch) makes it rare.
-CONTINUATION = dict(ds=0.1, ds_max=0.4, max_steps=400, stay_on_trivial=True,
+#: predictor (exact on the helix branch) makes it rare.  The correctors run at tol = 1e-8
+#: throughout: the helix is exact on any mesh in its frame, so a tight tolerance costs no nodes,
+#: and it sets how closely the correctors near a branch point stay on the helix (with the
+#: default 1e-6 and the accuracy policy, the family III BP at alpha = 0.02 came out 4e-7 from
+#: the linearised one and at 0.04 a corrector left the helix: measured).
+CONTINUATION = dict(ds=0.1, ds_max=0.4, max_steps=400, stay_on_trivial=True, tol=1e-8,
                     variational_steps=VARIATIONAL_STEPS)
 
 
