@@ -29,8 +29,11 @@ frames) the estimate is round-off and the tolerance stays at ``tol``: the accept
 polished to round-off anyway (:data:`~rodbvp.continuation.step.NEWTON_ROUNDOFF_TOL`).  Looser
 than that would buy nothing there and costs near branch points: measured on the helix of
 alpha = 0.04 (problem (a)), correctors at 1e-4 converged off the helix next to its family III
-BP and the located BP moved by 3e-8.  The special points themselves are located by correctors
-at ``accuracy`` at most (:meth:`~rodbvp.continuation.settings.ContinuationSettings.location_tol`).
+BP and the located BP moved by 3e-8.  The special points are located by correctors at the
+tightest tolerance of the points around them
+(:meth:`~rodbvp.continuation.settings.ContinuationSettings.location_tol`); locating at
+``accuracy`` instead gave the same points to 3.5e-10 on the anisotropic run
+(continuation_runs/anisotropic_helix.toml) and took 3.5 times as long (128 s against 36 s).
 """
 
 from __future__ import annotations

@@ -46,7 +46,7 @@ class ContinuationSettings:
     #: with adapt_tol, the loosest; with adapt_tol False every corrector's
     tol: float = 1e-6
     #: tolerance of the correctors that locate special points (None: the tightest of the
-    #: segment's points' tolerances and, with adapt_tol, ``accuracy``)
+    #: segment's points' tolerances and tol)
     locate_tol: float | None = None
     #: the relative error of the loads and parameters of every point of the branch: each
     #: point's error is estimated and the corrector tolerance chosen from it along the branch,
@@ -140,9 +140,8 @@ class ContinuationSettings:
 
     def location_tol(self, *point_tols: float) -> float:
         """The tolerance of the correctors that locate special points between points corrected
-        at ``point_tols``: locate_tol, else the tightest of them, of tol and, with adapt_tol,
-        of ``accuracy`` (the located points are where the branch's accuracy matters most)."""
+        at ``point_tols``: locate_tol, else the tightest of them and of tol."""
         if self.locate_tol is not None:
             return self.locate_tol
-        known = [t for t in point_tols if np.isfinite(t)] + [self.tol] + ([self.accuracy] if self.adapt_tol else [])
+        known = [t for t in point_tols if np.isfinite(t)] + [self.tol]
         return min(known)

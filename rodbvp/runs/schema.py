@@ -351,7 +351,7 @@ SETTING_KEYS: dict[str, tuple[ValueType, str]] = {
     "tol": (POSITIVE, "collocation tolerance of solve_bvp: the first corrector's and the loosest (with "
                       "adapt_tol = false: every corrector's)"),
     "locate_tol": (POSITIVE, "tolerance of the correctors that locate special points (default: the tightest of "
-                             "the segment's points', tol's and, with adapt_tol, accuracy)"),
+                             "the segment's points' and tol)"),
     "accuracy": (POSITIVE, "relative error of the loads and parameters of every point (the `error` column): the "
                            "tolerance is chosen along the branch to meet it"),
     "adapt_tol": (Boolean(), "choose the tolerance from each point's estimated error to meet `accuracy` "
