@@ -161,6 +161,44 @@ def test_jacobians_match_central_differences(model, layout, rng):
         np.testing.assert_allclose(jac_p[:, k], fd, rtol=JAC_RTOL, atol=JAC_RTOL * np.abs(jac_p).max())
 
 
+@pytest.mark.parametrize("model, layout", JACOBIAN_CASES)
+def test_energy_parameter_jacobian_columns(model, layout, rng):
+    """The exact columns df/dp of the continuable energy parameters (chi2, chi3, chi13, chi23:
+    LinearParameter), at values other than the model's own, against central differences of the
+    rhs in p; the state Jacobian at those values too, and a subset of columns in its order."""
+    equations = RodEquations(MODELS[model], LAYOUTS[layout])
+    names = equations.energy_parameter_names
+    assert names, "every Kirchhoff model declares continuable parameters"
+    assert equations.parameter_names == ("nu", "L") + names
+    nu, length = rng.normal(), rng.uniform(0.5, 3.0)
+    y = _regular_states(rng, equations, nu)
+    # move every parameter a little (the model stays an energy); a planar rod keeps chi23 = 0,
+    # without which planar motion is no equilibrium
+    moved = np.array([not (equations.layout.planar and name == "chi23") for name in names])
+    values = equations.energy_values() + moved * rng.uniform(0.05, 0.2, size=len(names))
+    f, jac_y, jac_p = equations.rhs_and_jacobian(y, nu, length, values)
+    assert jac_p.shape == (equations.layout.n, 2 + len(names), y.shape[1])
+    np.testing.assert_array_equal(f, equations.rhs(y, nu, length, dict(zip(names, values))))
+    for k, name in enumerate(names):
+        step = np.zeros(len(names))
+        step[k] = FD_STEP
+        fd = (equations.rhs(y, nu, length, values + step) - equations.rhs(y, nu, length, values - step)) / (2 * FD_STEP)
+        np.testing.assert_allclose(jac_p[:, 2 + k], fd, rtol=JAC_RTOL,
+                                   atol=JAC_RTOL * max(np.abs(jac_p).max(), 1.0), err_msg=name)
+    for j in range(equations.layout.n):
+        step = np.zeros((equations.layout.n, 1))
+        step[j] = FD_STEP
+        fd = (equations.rhs(y + step, nu, length, values) - equations.rhs(y - step, nu, length, values)) / (2 * FD_STEP)
+        np.testing.assert_allclose(jac_y[:, j], fd, rtol=JAC_RTOL, atol=JAC_RTOL * np.abs(jac_y).max())
+    subset = names[::-1][:2]
+    _, jac_sub = equations.jacobian(y, nu, length, values, subset)
+    for k, name in enumerate(subset):
+        np.testing.assert_array_equal(jac_sub[:, 2 + k], jac_p[:, 2 + names.index(name)])
+    # the model rebuilt at those values is the same system
+    rebuilt = RodEquations(MODELS[model].with_values(**dict(zip(names, values))), LAYOUTS[layout])
+    np.testing.assert_allclose(rebuilt.rhs(y, nu, length), f, rtol=1e-13, atol=1e-13 * np.abs(f).max())
+
+
 def _random_trajectory(rng, model, layout, span=3.0, points=4001):
     """Integrate the system as an IVP from random data with a tight DOP853."""
     equations = RodEquations(model, layout)

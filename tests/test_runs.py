@@ -98,6 +98,7 @@ STARTS = {
     "helix_force_axis": ({"alpha": np.pi / 4, "s3": 1.0}, "s3"),
     "clamped_helix": ({"alpha": np.pi / 4, "s3": 1.0}, "twist"),
     "pinned_helix": ({"alpha": np.pi / 4, "s3": 1.0}, "twist"),
+    "anisotropic_helix": ({"alpha": np.pi / 4, "s3": 1.2, "chi2": 1.05}, "s3"),
 }
 
 

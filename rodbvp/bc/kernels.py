@@ -7,7 +7,10 @@ parameter: target = ``target_offset[r]`` + ``target_scale[r]`` x p[``target_para
 (``target_param[r]`` = -1: the constant ``target_offset[r]``).  ``frames[r]`` holds two
 quaternions (A, B) of a :data:`Kind.FRAME` row, whose target is an angle.  One compiled
 call evaluates the residuals and their derivatives with respect to both end states and
-every system parameter, in solve_bvp's bc/bc_jac shapes.
+every system parameter, in solve_bvp's bc/bc_jac shapes.  Measures of the loads (torques,
+forces, rho, J, ...) depend on linear energy parameters too (e.g. S_2 = chi2 kappa_2): their
+columns come from the same forward mode as the rhs' (:mod:`rodbvp.equations.kernels`), one per
+row of ``pcoefs``, added to the parameter column ``pindex[k]`` (-1: not a parameter).
 """
 
 from __future__ import annotations
@@ -122,10 +125,13 @@ def _linear_in_material_quaternion(coef, qm, dqm, frame_row, twist_row, jac, r):
 
 @njit(cache=True, error_model="numpy")
 def evaluate_conditions(ya, yb, p, codes, exps, coefs, ccoef, quad,
-                        kinds, ends, index, target_param, target_scale, target_offset, frames):
+                        kinds, ends, index, target_param, target_scale, target_offset, frames,
+                        pcoefs, pquad, pindex):
     """Residuals (k,), d/dya (k, n), d/dyb (k, n), d/dp (k, len(p)).
 
-    ``p`` is the full parameter vector (nu, L, user parameters...).
+    ``p`` is the full parameter vector (nu, L, user parameters...); ``pcoefs`` (l, n_terms),
+    ``pquad`` (l, 14) the term sets dF/dp of the linear energy parameters at the positions
+    ``pindex`` (l,) of ``p``.
     """
     k = kinds.shape[0]
     n = ya.shape[0]
@@ -133,12 +139,13 @@ def evaluate_conditions(ya, yb, p, codes, exps, coefs, ccoef, quad,
     ja = np.zeros((k, n))
     jb = np.zeros((k, n))
     jp = np.zeros((k, p.shape[0]))
-    work = _workspace()
+    n_inputs = N_INPUT + pcoefs.shape[0]
+    work = _workspace(n_inputs)
     S, dS, Fvec, dF = work[0], work[8], work[13], work[14]
     core = np.empty(N_CORE)
     f = np.empty(N_CORE)
-    J = np.zeros((N_CORE, N_INPUT))
-    grad = np.zeros(N_INPUT)  # d(measure)/d(core, nu)
+    J = np.zeros((N_CORE, n_inputs))
+    grad = np.zeros(n_inputs)  # d(measure)/d(core, nu, energy parameters)
     R = np.empty((3, 3))
     dR = np.empty((3, 3, 4))
     q = np.empty(4)
@@ -203,20 +210,20 @@ def evaluate_conditions(ya, yb, p, codes, exps, coefs, ccoef, quad,
             uses_core = True
             for c in range(N_CORE):
                 core[c] = y[codes[c]] if codes[c] >= 0 else 0.0
-            _core_point(core, p[0], exps, coefs, ccoef, quad, True, work, f, J)
+            _core_point(core, p[0], exps, coefs, ccoef, quad, True, work, f, J, pcoefs, pquad)
             F2 = Fvec[0] ** 2 + Fvec[1] ** 2 + Fvec[2] ** 2
             Fm = np.sqrt(F2)
             if kind == TORQUE:
                 value = S[i]
-                for x in range(N_INPUT):
+                for x in range(n_inputs):
                     grad[x] = dS[i, x]
             elif kind == FORCE_MATERIAL:
                 value = Fvec[i]
-                for x in range(N_INPUT):
+                for x in range(n_inputs):
                     grad[x] = dF[i, x]
             elif kind == FORCE_MAGNITUDE:
                 value = Fm
-                for x in range(N_INPUT):
+                for x in range(n_inputs):
                     grad[x] = (Fvec[0] * dF[0, x] + Fvec[1] * dF[1, x] + Fvec[2] * dF[2, x]) / Fm
             elif kind == AXIAL_TORQUE or kind == RADIUS:
                 FS = Fvec[0] * S[0] + Fvec[1] * S[1] + Fvec[2] * S[2]
@@ -225,7 +232,7 @@ def evaluate_conditions(ya, yb, p, codes, exps, coefs, ccoef, quad,
                 D = S2 - Jt * Jt
                 rho = np.sqrt(D) / Fm
                 value = Jt if kind == AXIAL_TORQUE else rho
-                for x in range(N_INPUT):
+                for x in range(n_inputs):
                     dFm = (Fvec[0] * dF[0, x] + Fvec[1] * dF[1, x] + Fvec[2] * dF[2, x]) / Fm
                     dFS = (dF[0, x] * S[0] + dF[1, x] * S[1] + dF[2, x] * S[2]
                            + Fvec[0] * dS[0, x] + Fvec[1] * dS[1, x] + Fvec[2] * dS[2, x])
@@ -238,7 +245,7 @@ def evaluate_conditions(ya, yb, p, codes, exps, coefs, ccoef, quad,
             elif kind == RADIAL_RATE:
                 # B = S . (F x e3) = S1 F2 - S2 F1 = (S^2)'/2, proportional to rho' (eq:rhocyl)
                 value = S[0] * Fvec[1] - S[1] * Fvec[0]
-                for x in range(N_INPUT):
+                for x in range(n_inputs):
                     grad[x] = dS[0, x] * Fvec[1] + S[0] * dF[1, x] - dS[1, x] * Fvec[0] - S[1] * dF[0, x]
             elif kind == SPATIAL_FORCE or kind == SPATIAL_TORQUE:
                 vec = Fvec if kind == SPATIAL_FORCE else S
@@ -248,7 +255,7 @@ def evaluate_conditions(ya, yb, p, codes, exps, coefs, ccoef, quad,
                 _rotation_and_derivative(q, R, dR)
                 for c in range(3):
                     value += R[i, c] * vec[c]
-                for x in range(N_INPUT):
+                for x in range(n_inputs):
                     grad[x] = R[i, 0] * dvec[0, x] + R[i, 1] * dvec[1, x] + R[i, 2] * dvec[2, x]
                 for c in range(4):
                     jac[r, frame_row + c] += dR[i, 0, c] * vec[0] + dR[i, 1, c] * vec[1] + dR[i, 2, c] * vec[2]
@@ -259,18 +266,21 @@ def evaluate_conditions(ya, yb, p, codes, exps, coefs, ccoef, quad,
                 if i == 0:
                     value = Fvec[0] * c_ + Fvec[2] * s_
                     jac[r, plane_row] += -Fvec[0] * s_ + Fvec[2] * c_
-                    for x in range(N_INPUT):
+                    for x in range(n_inputs):
                         grad[x] = dF[0, x] * c_ + dF[2, x] * s_
                 else:
                     value = -Fvec[0] * s_ + Fvec[2] * c_
                     jac[r, plane_row] += -Fvec[0] * c_ - Fvec[2] * s_
-                    for x in range(N_INPUT):
+                    for x in range(n_inputs):
                         grad[x] = -dF[0, x] * s_ + dF[2, x] * c_
         if uses_core:
             for c in range(N_CORE):
                 if codes[c] >= 0:
                     jac[r, codes[c]] += grad[c]
             jp[r, 0] += grad[NU]
+            for c in range(pcoefs.shape[0]):
+                if pindex[c] >= 0:
+                    jp[r, pindex[c]] += grad[N_INPUT + c]
         if subtract_target:
             value -= target_offset[r]
             if target_param[r] >= 0:

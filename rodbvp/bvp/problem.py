@@ -3,7 +3,9 @@
 The independent variable is t = s / L on [-1/2, 1/2].  The full parameter vector is
 (nu, L, then every further named parameter in insertion order); ``unknowns`` are the
 ones solve_bvp solves for (nu by default), the rest are held.  A problem refuses to
-build unless #states + #unknowns = #conditions.
+build unless #states + #unknowns = #conditions.  A parameter named like one of the energy's
+continuable parameters (``chi2``, ``chi3``, ...: :attr:`RodEquations.energy_parameter_names`)
+sets that energy parameter, with exact Jacobian columns in ``fun_jac`` and ``bc_jac``.
 """
 
 from __future__ import annotations
@@ -89,6 +91,13 @@ class BoundaryValueProblem:
                 "which parameters are unknown."
             )
         object.__setattr__(self, "_table", self._build_table())
+        # the energy parameters this problem sets: (name, position in the full vector)
+        energy = tuple((name, names.index(name)) for name in self.equations.energy_parameter_names
+                       if name in names)
+        object.__setattr__(self, "_energy", energy)
+        object.__setattr__(self, "_bc_columns", (
+            self.equations.linear_columns(tuple(name for name, _ in energy)),
+            np.array([index for _, index in energy], dtype=np.int64)))
 
     # -- parameters ----------------------------------------------------------------
     @property
@@ -120,6 +129,15 @@ class BoundaryValueProblem:
     def with_unknowns(self, unknowns: Sequence[str], free_dimension: int = 0) -> BoundaryValueProblem:
         """The same problem with other unknowns, leaving ``free_dimension`` conditions to a wrapper."""
         return replace(self, unknowns=tuple(unknowns), free_dimension=free_dimension)
+
+    def energy_values(self, full: np.ndarray) -> dict[str, float]:
+        """The energy parameters this problem sets, by name, from the full parameter vector."""
+        return {name: float(full[index]) for name, index in self._energy}
+
+    def observables(self, y: np.ndarray, p_unknown: np.ndarray) -> dict[str, np.ndarray]:
+        """:meth:`RodEquations.observables` at this problem's nu and energy parameters."""
+        full = self.full_parameters(p_unknown)
+        return self.equations.observables(y, full[0], self.energy_values(full))
 
     @property
     def held_parameters(self) -> tuple[str, ...]:
@@ -176,15 +194,18 @@ class BoundaryValueProblem:
     # -- solve_bvp callbacks --------------------------------------------------------
     def fun(self, t: np.ndarray, y: np.ndarray, p: np.ndarray) -> np.ndarray:
         full = self.full_parameters(p)
-        return self.equations.rhs(y, full[0], full[1])
+        return self.equations.rhs(y, full[0], full[1], self.energy_values(full))
 
     def fun_jac(self, t: np.ndarray, y: np.ndarray, p: np.ndarray):
         full = self.full_parameters(p)
-        jac_y, jac_nl = self.equations.jacobian(y, full[0], full[1])
+        energy_unknowns = tuple(name for name in self.unknowns if name in dict(self._energy))
+        jac_y, jac_nl = self.equations.jacobian(y, full[0], full[1], self.energy_values(full), energy_unknowns)
         jac_p = np.zeros((y.shape[0], len(self.unknowns), y.shape[1]))
-        for col, idx in enumerate(self.unknown_index):
+        for col, (name, idx) in enumerate(zip(self.unknowns, self.unknown_index)):
             if idx < len(PARAMETER_NAMES):
                 jac_p[:, col] = jac_nl[:, idx]
+            elif name in energy_unknowns:
+                jac_p[:, col] = jac_nl[:, len(PARAMETER_NAMES) + energy_unknowns.index(name)]
         return jac_y, jac_p
 
     def evaluate_bc(self, ya: np.ndarray, yb: np.ndarray, full: np.ndarray):
@@ -200,9 +221,11 @@ class BoundaryValueProblem:
             turns = [_turn_about_z(self.equations.layout, ends[:, k], rate * full[1] * t)
                      for k, t in enumerate((T_START, T_END))]
             ends = np.column_stack([turn[0] for turn in turns])
+        (pcoefs, pquad), pindex = self._bc_columns
         res, ja, jb, jp = evaluate_conditions(
             np.ascontiguousarray(ends[:, 0]), np.ascontiguousarray(ends[:, 1]),
-            np.ascontiguousarray(full, dtype=np.float64), *self.equations.kernel_args, *self._table,
+            np.ascontiguousarray(full, dtype=np.float64),
+            *self.equations.kernel_arguments(self.energy_values(full)), *self._table, pcoefs, pquad, pindex,
         )
         if rate != 0.0:
             (_, Ta, da), (_, Tb, db) = turns

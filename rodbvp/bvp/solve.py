@@ -98,7 +98,7 @@ class Solution:
         loads; a Solution's states do not change)."""
         if self._check_observables is None:
             t = np.linspace(T_START, T_END, CHECK_POINTS)
-            self._check_observables = self.problem.equations.observables(self(t), self.nu)
+            self._check_observables = self.problem.observables(self(t), self.p)
         return self._check_observables
 
     @property

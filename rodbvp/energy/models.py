@@ -10,12 +10,21 @@ the bend-twist coupling ``Fchiral``/``eq:sifichiral``, the cubic and quartic ter
 
 For these energies (no kappa' dependence) the intrinsic torques are S_i = dF/dkappa_i
 and the Hamiltonian of ``def:piHam`` is H = -F.
+
+**Continuable energy parameters.**  A model may declare named parameters p_k that enter the
+density linearly, F = F_fixed(kappa) + sum_k p_k T_k(kappa), each T_k a term set of the same
+polynomial form (:class:`LinearParameter`): the stiffness ratios chi2 = k2/k1 and chi3 of the
+Kirchhoff energies (``eq:ABendEnDens``: 1/2 chi2 (kappa_2 - c2)^2 is chi2 times a fixed term set)
+and the couplings chi13, chi23 (``Fchiral``).  A boundary-value problem that lists such a name
+among its parameters controls the energy through it: the compiled kernels get the coefficients
+at the problem's value and dF/dp_k = T_k, so that the Jacobian column of p_k is exact
+(:mod:`rodbvp.equations.kernels`) and the parameter can be continued like nu or a load.
 """
 
 from __future__ import annotations
 
 from collections.abc import Mapping
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 
@@ -38,6 +47,38 @@ class EnergyModelError(ValueError):
 
 Exponent = tuple[int, int, int]
 
+#: Slots of the quadratic fast-path data (:meth:`EnergyModel.quadratic_data`): the flag, G0 row
+#: by row, b, c.
+QUADRATIC_SLOTS = 14
+
+
+@dataclass(frozen=True)
+class LinearParameter:
+    """A named energy parameter p that enters the density linearly: dF/dp = ``terms``.
+
+    Attributes
+    ----------
+    value : float
+        The value the model is built at (its ``terms`` include ``value`` x ``terms`` of this).
+    terms : mapping of exponent -> coefficient
+        T(kappa) = dF/dp as polynomial data, e.g. {(0, 2, 0): 1/2} for chi2 of
+        ``eq:ABendEnDens`` with c2 = 0.
+    lower : float
+        The parameter must stay above this for the model to be an energy (e.g. 0 for a
+        stiffness ratio: dS/dkappa must stay invertible); a problem's domain.
+    """
+
+    value: float
+    terms: Mapping[Exponent, float]
+    lower: float = -np.inf
+
+    def __post_init__(self) -> None:
+        if not np.isfinite(self.value):
+            raise EnergyModelError(f"a linear energy parameter needs a finite value, got {self.value}")
+        for exponent, coef in self.terms.items():
+            if len(exponent) != 3 or any(int(e) != e or e < 0 for e in exponent) or not np.isfinite(coef):
+                raise EnergyModelError(f"a linear energy parameter's term {exponent}: {coef} is not polynomial data")
+
 
 @dataclass(frozen=True)
 class EnergyModel:
@@ -55,6 +96,9 @@ class EnergyModel:
     #: False for term sets (couplings, anharmonic terms) that are added to a Kirchhoff
     #: model and are no energy on their own; only complete models are checked.
     complete: bool = True
+    #: Continuable parameters entering F linearly (module docstring), by name; ``terms``
+    #: already holds each one's ``value`` x its term set.
+    linear: Mapping[str, LinearParameter] = field(default_factory=dict)
 
     def __post_init__(self) -> None:
         for exponent, coef in self.terms.items():
@@ -86,47 +130,111 @@ class EnergyModel:
 
     # -- data handed to the compiled kernels -------------------------------------
     @property
+    def _exponent_list(self) -> list[Exponent]:
+        """Every exponent of the density and of the linear parameters' term sets, in order."""
+        exponents = [tuple(int(e) for e in x) for x in self.terms]
+        for parameter in self.linear.values():
+            exponents += [tuple(int(e) for e in x) for x in parameter.terms if tuple(x) not in exponents]
+        return exponents
+
+    @property
     def exponents(self) -> np.ndarray:
-        """(n, 3) int64 exponents of the polynomial part."""
-        if not self.terms:
+        """(n, 3) int64 exponents of the polynomial part (with those of the linear parameters)."""
+        exponents = self._exponent_list
+        if not exponents:
             return np.zeros((0, 3), dtype=np.int64)
-        return np.array(list(self.terms.keys()), dtype=np.int64).reshape(-1, 3)
+        return np.array(exponents, dtype=np.int64).reshape(-1, 3)
+
+    def _coefficients_of(self, terms: Mapping[Exponent, float]) -> np.ndarray:
+        lookup = {tuple(int(e) for e in k): v for k, v in terms.items()}
+        return np.array([lookup.get(x, 0.0) for x in self._exponent_list], dtype=np.float64)
 
     @property
     def coefficients(self) -> np.ndarray:
         """(n,) float64 coefficients, in the order of :attr:`exponents`."""
-        return np.array(list(self.terms.values()), dtype=np.float64)
+        return self._coefficients_of(self.terms)
 
     @property
     def is_quadratic(self) -> bool:
-        """A polynomial of degree <= 2 without the Frenet-curvature term."""
-        return self.curvature_coef == 0.0 and all(sum(e) <= 2 for e in self.terms)
+        """A polynomial of degree <= 2 without the Frenet-curvature term (for every value of the
+        linear parameters)."""
+        return self.curvature_coef == 0.0 and all(
+            sum(e) <= 2 for e in self._exponent_list)
 
     def quadratic_data(self) -> np.ndarray:
         """(flag, G0 row by row, b, c) with F = kappa.G0 kappa/2 + b.kappa + c; the flag is 0
         (and the rest unused) unless the model is quadratic."""
-        quad = np.zeros(14)
         if not self.is_quadratic:
-            return quad
+            return np.zeros(QUADRATIC_SLOTS)
+        quad = _quadratic_terms(self.terms)
         quad[0] = 1.0
-        G0 = quad[1:10].reshape(3, 3)
-        for exponent, coef in self.terms.items():
-            indices = [i for i in range(3) for _ in range(exponent[i])]
-            if len(indices) == 2:
-                i, j = indices
-                G0[i, j] += coef if i != j else 2.0 * coef
-                if i != j:
-                    G0[j, i] += coef
-            elif len(indices) == 1:
-                quad[10 + indices[0]] += coef
-            else:
-                quad[13] += coef
         return quad
 
-    def kernel_data(self) -> tuple[np.ndarray, np.ndarray, float, np.ndarray]:
+    @property
+    def linear_names(self) -> tuple[str, ...]:
+        """Names of the continuable parameters, in order (the kernels' extra columns)."""
+        return tuple(self.linear)
+
+    @property
+    def linear_values(self) -> np.ndarray:
+        """The values the model is built at, in the order of :attr:`linear_names`."""
+        return np.array([p.value for p in self.linear.values()], dtype=np.float64)
+
+    def linear_data(self, names: tuple[str, ...] | None = None) -> tuple[np.ndarray, np.ndarray]:
+        """(coefficients (k, n), quadratic data (k, 14)) of dF/dp for the linear parameters
+        ``names`` (default all), aligned with :attr:`exponents`; the quadratic flag slot holds 1
+        where the term set is quadratic (the kernels' fast path), the rest is linear in the
+        coefficients."""
+        names = self.linear_names if names is None else tuple(names)
+        unknown = [n for n in names if n not in self.linear]
+        if unknown:
+            raise EnergyModelError(f"{self.name}: no linear energy parameters {unknown}; it has {self.linear_names}")
+        coefs = np.zeros((len(names), len(self._exponent_list)))
+        quads = np.zeros((len(names), QUADRATIC_SLOTS))
+        for k, name in enumerate(names):
+            terms = self.linear[name].terms
+            coefs[k] = self._coefficients_of(terms)
+            if all(sum(e) <= 2 for e in terms):
+                quads[k] = _quadratic_terms(terms)
+                quads[k, 0] = 1.0
+        return coefs, quads
+
+    def kernel_data(self, values: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray, float, np.ndarray]:
         """The arrays the compiled kernels take: (exponents, coefficients, curvature_coef,
-        quadratic fast-path data)."""
-        return self.exponents, self.coefficients, float(self.curvature_coef), self.quadratic_data()
+        quadratic fast-path data), at the linear parameters' ``values`` (in the order of
+        :attr:`linear_names`; default: the model's own)."""
+        coefs, quad = self.coefficients, self.quadratic_data()
+        if values is not None and self.linear:
+            delta = np.asarray(values, dtype=np.float64) - self.linear_values
+            if delta.shape != (len(self.linear),):
+                raise EnergyModelError(f"{self.name}: {len(self.linear)} linear parameter values needed "
+                                       f"({self.linear_names}), got {np.shape(values)}")
+            if np.any(delta != 0.0):
+                pcoefs, pquads = self.linear_data()
+                coefs = coefs + delta @ pcoefs
+                if quad[0] != 0.0:
+                    pquads[:, 0] = 0.0
+                    quad = quad + delta @ pquads
+        return self.exponents, coefs, float(self.curvature_coef), quad
+
+    def with_values(self, **values: float) -> EnergyModel:
+        """The same model with some linear parameters at other values (checked again)."""
+        unknown = set(values) - set(self.linear)
+        if unknown:
+            raise EnergyModelError(f"{self.name}: no linear energy parameters {sorted(unknown)}; "
+                                   f"it has {self.linear_names}")
+        terms = dict(self.terms)
+        linear = dict(self.linear)
+        parameters = dict(self.parameters)
+        for name, value in values.items():
+            old = linear[name]
+            for exponent, coef in old.terms.items():
+                terms[exponent] = terms.get(exponent, 0.0) + (float(value) - old.value) * coef
+            linear[name] = replace(old, value=float(value))
+            for key in parameters:
+                if key == name or key.endswith(f".{name}"):
+                    parameters[key] = float(value)
+        return replace(self, terms=terms, linear=linear, parameters=parameters)
 
     # -- evaluation (NumPy-facing; the solver uses the compiled kernels) ---------
     def _evaluate(self, kappa: np.ndarray):
@@ -188,6 +296,10 @@ class EnergyModel:
             terms[exponent] = terms.get(exponent, 0.0) + coef
         parameters = {**{f"{self.name}.{k}": v for k, v in self.parameters.items()},
                       **{f"{other.name}.{k}": v for k, v in other.parameters.items()}}
+        shared = set(self.linear) & set(other.linear)
+        if shared:
+            raise EnergyModelError(f"{self.name} + {other.name}: both declare the linear energy parameters "
+                                   f"{sorted(shared)}; a sum can be continued in one of them only")
         return EnergyModel(
             terms=terms,
             curvature_coef=self.curvature_coef + other.curvature_coef,
@@ -195,7 +307,37 @@ class EnergyModel:
             parameters=parameters,
             reference_curvatures=(self if self.complete else other).reference_curvatures,
             complete=self.complete or other.complete,
+            linear={**self.linear, **other.linear},
         )
+
+
+def _quadratic_terms(terms: Mapping[Exponent, float]) -> np.ndarray:
+    """(0, G0 row by row, b, c) of a quadratic term set F = kappa.G0 kappa/2 + b.kappa + c (the
+    flag slot left 0: the caller sets it)."""
+    quad = np.zeros(QUADRATIC_SLOTS)
+    G0 = quad[1:10].reshape(3, 3)
+    for exponent, coef in terms.items():
+        indices = [i for i in range(3) for _ in range(exponent[i])]
+        if len(indices) == 2:
+            i, j = indices
+            G0[i, j] += coef if i != j else 2.0 * coef
+            if i != j:
+                G0[j, i] += coef
+        elif len(indices) == 1:
+            quad[10 + indices[0]] += coef
+        else:
+            quad[13] += coef
+    return quad
+
+
+def _square_terms(unit: Exponent, c: float) -> dict[Exponent, float]:
+    """d/dchi of chi/2 (kappa_i - c)^2: 1/2 kappa_i^2 - c kappa_i + c^2/2 (``eq:ABendEnDens``)."""
+    square = tuple(2 * u for u in unit)
+    terms: dict[Exponent, float] = {square: 0.5}
+    if c != 0.0:
+        terms[unit] = -c
+        terms[(0, 0, 0)] = 0.5 * c * c
+    return terms
 
 
 def _positive(name: str, value: float, model: str) -> float:
@@ -249,6 +391,7 @@ def isotropic_kirchhoff(chi3: float = 2.0 / 3.0, c0: float = 0.0, c3: float = 0.
         name=name,
         parameters={"chi3": chi3, "c0": c0, "c3": c3},
         reference_curvatures=(2.0 * c0, 0.0, c3),
+        linear={"chi3": LinearParameter(chi3, _square_terms((0, 0, 1), c3), lower=0.0)},
     )
 
 
@@ -276,6 +419,11 @@ def anisotropic_kirchhoff(
 
     The torque Jacobian [[1, 0, chi13], [0, chi2, chi23], [chi13, chi23, chi3]] must be
     positive definite (a stable elastic response); otherwise the model is refused.
+
+    chi2, chi3, chi13 and chi23 enter F linearly and are declared continuable
+    (:class:`LinearParameter`): a problem with a parameter ``"chi2"`` controls k2/k1 through it,
+    with an exact Jacobian column (the anisotropic helix, ``Sec:Anisorods``).  Only the model's
+    own values are checked for positive definiteness; a problem bounds chi2 and chi3 below by 0.
     """
     name = "anisotropic"
     chi2 = _positive("chi2", chi2, name)
@@ -294,12 +442,19 @@ def anisotropic_kirchhoff(
     terms = _quadratic((1.0, chi2, chi3), spontaneous)
     terms[(1, 0, 1)] = chi13
     terms[(0, 1, 1)] = chi23
+    linear = {
+        "chi2": LinearParameter(chi2, _square_terms((0, 1, 0), spontaneous[1]), lower=0.0),
+        "chi3": LinearParameter(chi3, _square_terms((0, 0, 1), spontaneous[2]), lower=0.0),
+        "chi13": LinearParameter(chi13, {(1, 0, 1): 1.0}),
+        "chi23": LinearParameter(chi23, {(0, 1, 1): 1.0}),
+    }
     return EnergyModel(
         terms={k: v for k, v in terms.items() if v != 0.0},
         name=name,
         parameters={"chi2": chi2, "chi3": chi3, "c1": spontaneous[0], "c2": spontaneous[1],
                     "c3": spontaneous[2], "chi13": chi13, "chi23": chi23},
         reference_curvatures=spontaneous,
+        linear=linear,
     )
 
 

@@ -15,7 +15,16 @@ F_1 = -S_2' - kappa_3 S_1 + kappa_1 S_3, F_2 = S_1' - kappa_3 S_2 + kappa_2 S_3,
 
 Every derivative is propagated forward through the same intermediate quantities
 (a hand-written forward mode over the six inputs kappa_1..3, S_1', S_2', nu), so the
-Jacobian is exact and costs about one more pass than the right-hand side.  The
+Jacobian is exact and costs about one more pass than the right-hand side.
+
+Energy parameters p_k that enter the density linearly, F = F_fixed + sum_k p_k T_k(kappa)
+(:class:`rodbvp.energy.models.LinearParameter`, e.g. chi2 of ``eq:ABendEnDens``), are further
+forward-mode inputs: their columns start from dkappa = dS' = 0 with dS = dT_k/dkappa (the
+torque of the term set), dG = the term set's Hessian in place of (dG/dkappa) dkappa, and
+d(energy) = T_k(kappa) in place of S . dkappa; everything downstream (kappa', S'', the force,
+the cylindrical rates) is propagated by the same lines as the other inputs.  The kernels take
+the coefficients of the density at the current values (the caller adds p_k T_k) and, per
+parameter whose column is wanted, the term set's coefficients and quadratic data.  The
 independent variable is t = s / L on an interval of unit length; every derivative is
 scaled by the length L, so L can be a continuation or unknown parameter.
 """
@@ -27,7 +36,8 @@ from numba import njit
 
 from rodbvp.energy.kernels import MAX_EXPONENT, evaluate_energy_into
 
-#: Number of core states and of forward-mode inputs (core states plus nu).
+#: Number of core states and of forward-mode inputs (core states plus nu); energy-parameter
+#: columns follow these, one per linear parameter whose derivative is wanted.
 N_CORE = 5
 N_INPUT = 6
 #: Index of nu among the forward-mode inputs.
@@ -72,13 +82,17 @@ def _quadratic_energy(k1, k2, k3, quad, S, G, dG, third) -> float:
 
 
 @njit(cache=True, error_model="numpy", inline="always")
-def _core_point(core, nu, exps, coefs, ccoef, quad, want_jac, work, f, J):
-    """Core right-hand side f (5,) at one point; with want_jac also J (5, 6) = df/d(core, nu).
+def _core_point(core, nu, exps, coefs, ccoef, quad, want_jac, work, f, J, pcoefs, pquad):
+    """Core right-hand side f (5,) at one point; with want_jac also J (5, 6 + k) =
+    df/d(core, nu, p_1..p_k), the last k columns those of the linear energy parameters whose
+    term sets are the rows of ``pcoefs`` (k, n) / ``pquad`` (k, 14).
 
-    ``work`` is a scratch dict of arrays created by :func:`_workspace`.  Returns the
-    forward-mode derivative arrays (kappa, S, P, T, W) for reuse by the reconstruction.
+    ``work`` is a scratch tuple of arrays created by :func:`_workspace` (with 6 + k columns).
+    Returns (energy, T, W); the forward-mode arrays (S, dS, Fvec, dF, ...) stay in ``work`` for
+    reuse by the reconstruction and the end conditions.
     """
-    S, G, dG, u, v, tmp, dk, dP, dS, du, dT, dW, dA, Fvec, dF, powers, order = work
+    (S, G, dG, u, v, tmp, dk, dP, dS, du, dT, dW, dA, Fvec, dF, powers, order,
+     Sp, Gp, dGp, Ep) = work
     k1, k2, k3 = core[0], core[1], core[2]
     P1, P2 = core[3], core[4]
     if quad[0] != 0.0:
@@ -98,30 +112,47 @@ def _core_point(core, nu, exps, coefs, ccoef, quad, want_jac, work, f, J):
     Fvec[2] = -W
     if not want_jac:
         return energy, T, W
-    for x in range(N_INPUT):
+    n_linear = pcoefs.shape[0]
+    for x in range(N_INPUT + n_linear):
         dk[:, x] = 0.0
         dP[:, x] = 0.0
         if x < 3:
             dk[x, x] = 1.0
         elif x < 5:
             dP[x - 3, x] = 1.0
-        for i in range(3):
-            dS[i, x] = G[i, 0] * dk[0, x] + G[i, 1] * dk[1, x] + G[i, 2] * dk[2, x]
+        if x < N_INPUT:
+            for i in range(3):
+                dS[i, x] = G[i, 0] * dk[0, x] + G[i, 1] * dk[1, x] + G[i, 2] * dk[2, x]
+            # -(dG . dk) u, and d(energy) = S . dk
+            for i in range(3):
+                acc = 0.0
+                for j in range(3):
+                    for l in range(3):
+                        acc += dG[i, j, l] * dk[l, x] * u[j]
+                tmp[i] = -acc
+            denergy = S[0] * dk[0, x] + S[1] * dk[1, x] + S[2] * dk[2, x]
+        else:
+            # a linear energy parameter: dS = grad T_p, dG = Hessian of T_p, d(energy) = T_p
+            row = x - N_INPUT
+            if pquad[row, 0] != 0.0:
+                Ep[0] = _quadratic_energy(k1, k2, k3, pquad[row], Sp, Gp, dGp, False)
+            else:
+                Ep[0] = evaluate_energy_into(k1, k2, k3, exps, pcoefs[row], 0.0, Sp, Gp, dGp, False,
+                                             powers, order)
+            for i in range(3):
+                dS[i, x] = Sp[i]
+                tmp[i] = -(Gp[i, 0] * u[0] + Gp[i, 1] * u[1] + Gp[i, 2] * u[2])
+            denergy = Ep[0]
         dT[x] = dk[1, x] * S[0] + k2 * dS[0, x] - dk[0, x] * S[1] - k1 * dS[1, x]
-        # du = G^{-1} (dv - (dG . dk) u)
-        for i in range(3):
-            acc = 0.0
-            for j in range(3):
-                for l in range(3):
-                    acc += dG[i, j, l] * dk[l, x] * u[j]
-            tmp[i] = -acc
+        # du = G^{-1} (dv - dG u)
         tmp[0] += dP[0, x]
         tmp[1] += dP[1, x]
         tmp[2] += dT[x]
         _solve3(G, tmp, v)
         du[0, x], du[1, x], du[2, x] = v[0], v[1], v[2]
-        # dW = d(kappa.S - F) - dnu = kappa . dS  (since dF = S . dkappa)
-        dW[x] = k1 * dS[0, x] + k2 * dS[1, x] + k3 * dS[2, x] - (1.0 if x == NU else 0.0)
+        # dW = d(kappa.S - F) - dnu
+        dW[x] = (dk[0, x] * S[0] + dk[1, x] * S[1] + dk[2, x] * S[2]
+                 + k1 * dS[0, x] + k2 * dS[1, x] + k3 * dS[2, x] - denergy - (1.0 if x == NU else 0.0))
         dA[x] = dW[x] + dk[2, x] * S[2] + k3 * dS[2, x]
         J[0, x], J[1, x], J[2, x] = du[0, x], du[1, x], du[2, x]
         J[3, x] = (dS[1, x] * u[2] + S[1] * du[2, x] + 2.0 * (dk[2, x] * P2 + k3 * dP[1, x])
@@ -139,20 +170,29 @@ def _core_point(core, nu, exps, coefs, ccoef, quad, want_jac, work, f, J):
 
 
 @njit(cache=True, error_model="numpy")
-def _workspace():
+def _workspace(n_inputs):
+    """Scratch of :func:`_core_point` for ``n_inputs`` forward-mode columns (N_INPUT plus one per
+    linear energy parameter whose column is wanted)."""
     return (
         np.empty(3), np.empty((3, 3)), np.empty((3, 3, 3)),  # S, G, dG
         np.empty(3), np.empty(3), np.empty(3),  # u, v, tmp
-        np.empty((3, N_INPUT)), np.empty((2, N_INPUT)), np.empty((3, N_INPUT)),  # dk, dP, dS
-        np.empty((3, N_INPUT)), np.empty(N_INPUT), np.empty(N_INPUT),  # du, dT, dW
-        np.empty(N_INPUT), np.empty(3), np.empty((3, N_INPUT)),  # dA, Fvec, dF
+        np.empty((3, n_inputs)), np.empty((2, n_inputs)), np.empty((3, n_inputs)),  # dk, dP, dS
+        np.empty((3, n_inputs)), np.empty(n_inputs), np.empty(n_inputs),  # du, dT, dW
+        np.empty(n_inputs), np.empty(3), np.empty((3, n_inputs)),  # dA, Fvec, dF
         np.empty((3, MAX_EXPONENT + 1)), np.zeros(3, dtype=np.int64),  # energy scratch
+        np.empty(3), np.empty((3, 3)), np.empty((3, 3, 3)), np.empty(1),  # a term set's S, G, dG, value
     )
+
+
+@njit(cache=True, error_model="numpy")
+def no_linear_parameters(n_terms):
+    """Empty term-set arrays, (0, n_terms) and (0, 14): no energy-parameter columns."""
+    return np.zeros((0, n_terms)), np.zeros((0, 14))
 
 
 @njit(cache=True, error_model="numpy", inline="always")
 def _cylindrical(S, Fvec, dS, dF, want_jac, out, dout):
-    """phi', z' about the force axis (eq:phipzp) and their derivatives d/d(core, nu)."""
+    """phi', z' about the force axis (eq:phipzp) and their derivatives d/d(core, nu, p)."""
     F2 = Fvec[0] ** 2 + Fvec[1] ** 2 + Fvec[2] ** 2
     Fm = np.sqrt(F2)
     FS = Fvec[0] * S[0] + Fvec[1] * S[1] + Fvec[2] * S[2]
@@ -164,7 +204,7 @@ def _cylindrical(S, Fvec, dS, dF, want_jac, out, dout):
     out[1] = Fvec[2] / Fm
     if not want_jac:
         return
-    for x in range(N_INPUT):
+    for x in range(dout.shape[1]):
         dFm = (Fvec[0] * dF[0, x] + Fvec[1] * dF[1, x] + Fvec[2] * dF[2, x]) / Fm
         dFS = (dF[0, x] * S[0] + dF[1, x] * S[1] + dF[2, x] * S[2]
                + Fvec[0] * dS[0, x] + Fvec[1] * dS[1, x] + Fvec[2] * dS[2, x])
@@ -251,24 +291,29 @@ def _gather_core(y, col, codes, core):
 
 
 @njit(cache=True, error_model="numpy")
-def evaluate_system(y, nu, length, frame_rate, helical_rate, codes, exps, coefs, ccoef, quad, want_jac):
-    """dy/dt (n, m), and with want_jac df/dy (n, n, m) and df/d(nu, L) (n, 2, m).
+def evaluate_system(y, nu, length, frame_rate, helical_rate, codes, exps, coefs, ccoef, quad,
+                    pcoefs, pquad, want_jac):
+    """dy/dt (n, m), and with want_jac df/dy (n, n, m) and df/d(nu, L, p_1..p_k) (n, 2 + k, m).
 
     ``codes`` is :attr:`rodbvp.equations.layout.StateLayout.codes`; ``frame_rate`` the
     turning rate omega of a twist-free layout's reference frame (ignored otherwise),
-    ``helical_rate`` the rate Omega at which a frame layout's rows are turned back about z.
+    ``helical_rate`` the rate Omega at which a frame layout's rows are turned back about z;
+    ``coefs``/``quad`` the density at the current energy-parameter values, ``pcoefs`` (k, n) and
+    ``pquad`` (k, 14) the term sets dF/dp of the k energy parameters whose columns are wanted.
     """
     n, m = y.shape
+    n_linear = pcoefs.shape[0]
+    n_inputs = N_INPUT + n_linear
     dydt = np.zeros((n, m))
     jac_y = np.zeros((n, n, m)) if want_jac else np.zeros((n, n, 0))
-    jac_p = np.zeros((n, 2, m)) if want_jac else np.zeros((n, 2, 0))
-    work = _workspace()
+    jac_p = np.zeros((n, 2 + n_linear, m)) if want_jac else np.zeros((n, 2 + n_linear, 0))
+    work = _workspace(n_inputs)
     S, dS, Fvec, dF = work[0], work[8], work[13], work[14]
     core = np.empty(N_CORE)
     f = np.empty(N_CORE)
-    J = np.zeros((N_CORE, N_INPUT))
+    J = np.zeros((N_CORE, n_inputs))
     cyl = np.empty(2)
-    dcyl = np.zeros((2, N_INPUT))
+    dcyl = np.zeros((2, n_inputs))
     fr = np.empty(7)
     dfr_q = np.zeros((7, 4))
     dfr_k = np.zeros((7, 3))
@@ -280,7 +325,7 @@ def evaluate_system(y, nu, length, frame_rate, helical_rate, codes, exps, coefs,
     spin_components = 2 if twist_free else 3
     for col in range(m):
         _gather_core(y, col, codes, core)
-        _core_point(core, nu, exps, coefs, ccoef, quad, want_jac, work, f, J)
+        _core_point(core, nu, exps, coefs, ccoef, quad, want_jac, work, f, J, pcoefs, pquad)
         if twist_free:
             _twist_free_terms(core, frame_rate, f, J, want_jac)
             dydt[twist_row, col] = length * (core[2] - frame_rate)
@@ -293,8 +338,10 @@ def evaluate_system(y, nu, length, frame_rate, helical_rate, codes, exps, coefs,
                 continue
             dydt[r, col] = length * f[i]
             if want_jac:
-                jac_p[r, 0, col] = length * J[i, 5]
+                jac_p[r, 0, col] = length * J[i, NU]
                 jac_p[r, 1, col] = f[i]
+                for kk in range(n_linear):
+                    jac_p[r, 2 + kk, col] = length * J[i, N_INPUT + kk]
                 for jj in range(N_CORE):
                     c = codes[jj]
                     if c >= 0:
@@ -304,8 +351,10 @@ def evaluate_system(y, nu, length, frame_rate, helical_rate, codes, exps, coefs,
             for i in range(2):
                 dydt[cyl_row + i, col] = length * cyl[i]
                 if want_jac:
-                    jac_p[cyl_row + i, 0, col] = length * dcyl[i, 5]
+                    jac_p[cyl_row + i, 0, col] = length * dcyl[i, NU]
                     jac_p[cyl_row + i, 1, col] = cyl[i]
+                    for kk in range(n_linear):
+                        jac_p[cyl_row + i, 2 + kk, col] = length * dcyl[i, N_INPUT + kk]
                     for jj in range(N_CORE):
                         c = codes[jj]
                         if c >= 0:
@@ -362,14 +411,15 @@ def observables(y, nu, codes, exps, coefs, ccoef, quad):
     F^2, F.S, F_3, S_3, F, kappa.S do not depend on the frame)."""
     m = y.shape[1]
     out = np.empty((len(OBSERVABLES), m))
-    work = _workspace()
+    work = _workspace(N_INPUT)
     S, Fvec = work[0], work[13]
     core = np.empty(N_CORE)
     f = np.empty(N_CORE)
     J = np.zeros((N_CORE, N_INPUT))
+    pcoefs, pquad = no_linear_parameters(exps.shape[0])
     for col in range(m):
         _gather_core(y, col, codes, core)
-        energy = _core_point(core, nu, exps, coefs, ccoef, quad, False, work, f, J)[0]
+        energy = _core_point(core, nu, exps, coefs, ccoef, quad, False, work, f, J, pcoefs, pquad)[0]
         out[0, col], out[1, col], out[2, col] = Fvec[0], Fvec[1], Fvec[2]
         out[3, col] = Fvec[0] ** 2 + Fvec[1] ** 2 + Fvec[2] ** 2
         out[4, col] = Fvec[0] * S[0] + Fvec[1] * S[1] + Fvec[2] * S[2]
@@ -389,12 +439,13 @@ def equilibrium_residuals(y, dyds, nu, frame_rate, codes, exps, coefs, ccoef, qu
     """
     m = y.shape[1]
     out = np.zeros((5, m))
-    work = _workspace()
+    work = _workspace(N_INPUT)
     G = work[1]
     core = np.empty(N_CORE)
     dcore = np.empty(N_CORE)
     f = np.empty(N_CORE)
     J = np.zeros((N_CORE, N_INPUT))
+    pcoefs, pquad = no_linear_parameters(exps.shape[0])
     for col in range(m):
         _gather_core(y, col, codes, core)
         _gather_core(dyds, col, codes, dcore)
@@ -406,7 +457,7 @@ def equilibrium_residuals(y, dyds, nu, frame_rate, codes, exps, coefs, ccoef, qu
             dcore[1] -= rate * core[0]
             dcore[3] += rate * core[4]
             dcore[4] -= rate * core[3]
-        T = _core_point(core, nu, exps, coefs, ccoef, quad, False, work, f, J)[1]
+        T = _core_point(core, nu, exps, coefs, ccoef, quad, False, work, f, J, pcoefs, pquad)[1]
         dS3 = G[2, 0] * dcore[0] + G[2, 1] * dcore[1] + G[2, 2] * dcore[2]
         dS1 = G[0, 0] * dcore[0] + G[0, 1] * dcore[1] + G[0, 2] * dcore[2]
         dS2 = G[1, 0] * dcore[0] + G[1, 1] * dcore[1] + G[1, 2] * dcore[2]

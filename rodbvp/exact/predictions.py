@@ -439,7 +439,7 @@ def anisotropic_critical_twist(family: str, mode: int, sign: str, alpha: float, 
     the end conditions of a force-axis problem it has a unique solution wherever the isotropic
     problem is non-singular, so the paper's conditions mark where its particular forced shape
     (its s0, no isotropic modes) meets the end conditions by itself, not singular points of those
-    problems (docs/FAMILIES.md section 6; not yet checked by continuation).
+    problems (docs/FAMILIES.md section 6; checked by continuation in docs/ANISOTROPIC.md).
 
     Parameters
     ----------

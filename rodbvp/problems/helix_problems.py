@@ -112,6 +112,29 @@ def _trivial(helix: Helix, layout: StateLayout, length: float, twist_of: callabl
     return at
 
 
+def force_axis_conditions(helix: Helix, kind: str, phi: np.ndarray, z: np.ndarray) -> list:
+    """The four physical end conditions of problem (a), (b) or (c), held at the values of
+    ``helix`` (whose azimuth and height along the rod are ``phi``, ``z``): (a) rho(+-L/2) = rho0,
+    Delta phi, Delta z; (b) rho(+-L/2) = rho0, |F| = |f0(s3)|, J = j0(s3); (c) Delta phi,
+    Delta z, rho'(+-L/2) = 0 (``bc:rho``, ``bc:phiz``)."""
+    conditions = []
+    if kind in ("a", "b"):
+        conditions += C.radius("start", helix.radius) + C.radius("end", helix.radius)
+    # the force axis is F/|F|: for f0 < 0 it is minus the helix axis (phi, z and J change sign)
+    sign = 1.0 if helix.force > 0 else -1.0
+    ell, tau0, k0 = helix.pitch_length, helix.torsion, helix.curvature
+    if kind == "a":
+        conditions += C.difference("phi", float(phi[-1] - phi[0])) + C.difference("z", float(z[-1] - z[0]))
+    elif kind == "b":
+        # |F| = |f0(s3)| = sign (s3 - tau0) / ell and J = sign j0(s3) = sign (kappa0 sin a + s3 cos a)
+        conditions += (C.force_magnitude(C.Linear("s3", sign / ell, -sign * tau0 / ell))
+                       + C.axial_torque(C.Linear("s3", sign * np.cos(helix.alpha), sign * k0 * np.sin(helix.alpha))))
+    else:
+        conditions += (C.difference("phi", float(phi[-1] - phi[0])) + C.difference("z", float(z[-1] - z[0]))
+                       + C.radial_rate("start") + C.radial_rate("end"))
+    return conditions
+
+
 def force_axis_problem(helix: Helix, kind: str = "a", length: float | None = None,
                        nodes: int = FORCE_AXIS_NODES) -> tuple[BoundaryValueProblem, tuple]:
     """Problem (a), (b) or (c) about ``helix`` in the force-axis formulation, continued in the
@@ -137,7 +160,7 @@ def force_axis_problem(helix: Helix, kind: str = "a", length: float | None = Non
     if kind not in FORCE_AXIS_KINDS:
         raise ProblemDefinitionError(f"force-axis problem kind must be one of {FORCE_AXIS_KINDS}, got {kind!r}")
     length, helix = _phased(helix, length)
-    tau0, k0 = helix.torsion, helix.curvature
+    tau0 = helix.torsion
     margin = FORCE_AXIS_MARGIN / helix.radius
     if helix.alpha == 0.0 or abs(helix.s3 - tau0) < margin:
         raise ProblemDefinitionError(
@@ -154,20 +177,8 @@ def force_axis_problem(helix: Helix, kind: str = "a", length: float | None = Non
         C.value("kappa1", "start", 0.0) + C.value("theta", "start", 0.0) + C.axial_twist("s3")
         + C.value("phi", "start", float(phi[0])) + C.value("z", "start", float(z[0]))
     )
-    if kind in ("a", "b"):
-        conditions += C.radius("start", helix.radius) + C.radius("end", helix.radius)
-    # the force axis is F/|F|: for f0 < 0 it is minus the helix axis (phi, z and J change sign)
+    conditions += force_axis_conditions(helix, kind, phi, z)
     sign = 1.0 if helix.force > 0 else -1.0
-    ell = helix.pitch_length
-    if kind == "a":
-        conditions += C.difference("phi", float(phi[-1] - phi[0])) + C.difference("z", float(z[-1] - z[0]))
-    elif kind == "b":
-        # |F| = |f0(s3)| = sign (s3 - tau0) / ell and J = sign j0(s3) = sign (kappa0 sin a + s3 cos a)
-        conditions += (C.force_magnitude(C.Linear("s3", sign / ell, -sign * tau0 / ell))
-                       + C.axial_torque(C.Linear("s3", sign * np.cos(helix.alpha), sign * k0 * np.sin(helix.alpha))))
-    else:
-        conditions += (C.difference("phi", float(phi[-1] - phi[0])) + C.difference("z", float(z[-1] - z[0]))
-                       + C.radial_rate("start") + C.radial_rate("end"))
     reason = (f"at s3 = tau0 = {tau0:.6g} the helix carries no force: the force axis, and with it "
               "the cylindrical coordinates of this problem, are undefined (the frame problems "
               "clamped_helix and pinned_helix pass through it)")

@@ -8,7 +8,10 @@ its continuation parameter (for summary.md).
   twist = kappa3 2 pi rho = 2 pi sqrt(n^2 - 1) / chi3;
 * ``helix_force_axis`` in ``s3``: the paper's critical twists (both roots,
   :func:`rodbvp.exact.predictions.critical_twist`), families I and III for conditions (a), II for
-  (b) and (c); ``pinned_helix`` in ``twist`` = kappa3 L: family I.
+  (b) and (c); ``pinned_helix`` in ``twist`` = kappa3 L: family I;
+* ``anisotropic_helix`` in ``s3``: those of ``helix_force_axis`` (the isotropic limit) and the
+  paper's anisotropic twists, both signs of q
+  (:func:`rodbvp.exact.predictions.anisotropic_critical_twist`).
 
 Other kinds and parameters have none (an empty list).
 """
@@ -65,6 +68,8 @@ def predictions(kind: str, values: Mapping, parameter: str, bounds: tuple[float,
                             f"Michell n = {n}: χ3 κ3 ρ = √{n * n - 1}") for n in range(2, MAX_MODES + 2)]
     elif kind in ("helix_force_axis", "pinned_helix"):
         found = _helix(kind, values, parameter)
+    elif kind == "anisotropic_helix":
+        found = _helix("helix_force_axis", values, parameter) + _anisotropic(values, parameter)
     lower, upper = bounds
     inside = [p for p in found if lower <= p.value <= upper and (domain is None or p.value in domain)]
     return sorted(inside, key=lambda p: p.value)
@@ -96,6 +101,22 @@ def _helix(kind: str, values: Mapping, parameter: str) -> list[Prediction]:
                     (twist.s3 / twist.chi3 + values.get("c3", 0.0)) * length
                 out.append(Prediction(value, f"family {family} n = {mode} ({root} root)"))
     return out
+
+
+def _anisotropic(values: Mapping, parameter: str) -> list[Prediction]:
+    try:
+        from rodbvp.exact.predictions import anisotropic_critical_twist
+    except ImportError:  # pragma: no cover - the predictions module is optional
+        return []
+    if parameter != "s3":
+        return []
+    families = ("I", "III") if values.get("conditions", "a") == "a" else ("II",)
+    radius = values.get("radius", 1.0)
+    length = values.get("length") or 2 * math.pi * radius
+    return [Prediction(twist.s3, f"anisotropic family {family} n = {mode} (q {sign} 0)")
+            for family in families for mode in range(1, MAX_MODES + 1) for sign in ("+", "-")
+            for twist in (anisotropic_critical_twist(family, mode, sign, values["alpha"], radius,
+                                                     values.get("chi3", 2 / 3), length),)]
 
 
 def nearest(value: float, candidates: list[Prediction]) -> tuple[Prediction | None, float]:

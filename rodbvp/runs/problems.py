@@ -75,6 +75,12 @@ def _helix_builder(builder: Callable, **fixed) -> Callable[[dict], tuple]:
     return build
 
 
+def _force_axis_builder(builder: Callable) -> Callable[[dict], tuple]:
+    """A force-axis builder fed from a config (its key ``conditions`` is the builder's ``kind``)."""
+    helix_builder = _helix_builder(builder)
+    return lambda values: helix_builder({("kind" if k == "conditions" else k): x for k, x in values.items()})
+
+
 def _strip_relations(values: dict) -> list[tuple[str, str]]:
     distance, length = values.get("end_distance"), values.get("length")
     if distance is not None and length is not None and not 0.0 < distance < length:
@@ -91,6 +97,7 @@ def _force_axis_relations(values: dict) -> list[tuple[str, str]]:
 
 
 def _kinds() -> dict[str, ProblemKind]:
+    from rodbvp.problems import anisotropic_helix as ah
     from rodbvp.problems import helix_problems as hp
     from rodbvp.problems import straight_rod as sr
 
@@ -163,9 +170,23 @@ def _kinds() -> dict[str, ProblemKind]:
                     _defaults(hp.force_axis_problem)["kind"]),),
             ("s3", "L"), "`s3`", "cylindrical",
             "the paper's critical twists, both roots: families I and III for (a), II for (b) and (c).",
-            lambda v: _helix_builder(hp.force_axis_problem)(
-                {("kind" if k == "conditions" else k): x for k, x in v.items()}),
-            _force_axis_relations),
+            _force_axis_builder(hp.force_axis_problem), _force_axis_relations),
+        ProblemKind(
+            "anisotropic_helix",
+            "The force-axis problems (a), (b), (c) of `helix_force_axis` for an anisotropic rod, chi2 = k2/k1: "
+            "the isotropic helix at `s3` is continued in chi2 from 1 to `chi2` before the run, which then "
+            "continues the deformed anisotropic helix in `s3` (the twist at the first end).  `phase` is the "
+            "condition that fixes the turn of the cross section, a gauge only at chi2 = 1.",
+            _helix_keys(ah.switch_on_anisotropy) + (
+                Key("conditions", Choice(hp.FORCE_AXIS_KINDS), "the end conditions (a), (b) or (c)",
+                    _defaults(ah.switch_on_anisotropy)["kind"]),
+                Key("chi2", POSITIVE, "the stiffness ratio k2/k1 of the run", _defaults(ah.switch_on_anisotropy)["chi2"]),
+                Key("phase", Choice(ah.PHASES), "kappa1(-L/2) = 0 (\"start\") or Delta kappa2 = 0 (\"symmetric\")",
+                    _defaults(ah.switch_on_anisotropy)["phase"])),
+            ("s3", ah.CHI2, "L"), "`s3`", "cylindrical",
+            "the isotropic critical twists of `helix_force_axis` (the limit chi2 -> 1) and the paper's "
+            "anisotropic twists (q rho0 = n/2 (I), n/4 (II), tan qL = qL (III), both signs of q).",
+            _force_axis_builder(ah.switch_on_anisotropy), _force_axis_relations),
         ProblemKind(
             "clamped_helix",
             "A twisted helix clamped at both ends (positions and frames), continued in `twist`: the second "
