@@ -227,48 +227,37 @@ def survey(chi2_values=SURVEY_CHI2, problems=(("a", "symmetric"), ("a", "start")
     return rows
 
 
-#: Twists of the chi2 continuations (i): the paper's anisotropic twists on the tension side
-#: (I n = 1, III n = 1, II n = 3, I n = 2: s3 = 2/3, 0.810, 0.833, 1) and two regular twists.
-CHI2_RANGE = (0.5, 2.0)
+#: Twists of the chi2 continuations: below every isotropic critical twist of (a) (1.2) and
+#: between its family I n = 1 and family III n = 1 (2.1), on the tension side.
+CHI2_TWISTS = (1.2, 2.1)
+#: The chi2 each continuation aims at, from 1.
+CHI2_TARGETS = (2.0, 0.5)
+#: Steps of the continuations in chi2 (scaled arclength).
+CHI2_DS, CHI2_DS_MAX, CHI2_MAX_STEPS = 0.05, 0.2, 60
 
 
-def chi2_twists() -> list[tuple[str, float]]:
-    paper = [(f"paper {family} n={mode} (+)", float(anisotropic_critical_twist(family, mode, "+", ALPHA, RADIUS, CHI3).s3))
-             for family, mode in (("I", 1), ("III", 1), ("II", 3), ("I", 2))]
-    return paper + [("regular", 1.2), ("regular", 2.1)]
-
-
-def chi2_continuations(problems=(("a", "start"), ("a", "symmetric"), ("b", "start"), ("c", "start"))) -> list[dict]:
-    """(i): at fixed s3(-L/2), continue in chi2 from the isotropic helix to 2 and to 1/2; every
-    special point on the way."""
+def chi2_continuations(problems=(("a", "start"), ("a", "symmetric"), ("c", "start"))) -> list[dict]:
+    """At fixed s3(-L/2), continue in chi2 from the isotropic helix towards 2 and 1/2: every
+    special point on the way and where the branch ends."""
     rows = []
     for kind, phase in problems:
-        for label, s3 in chi2_twists():
-            for target in CHI2_RANGE:
+        for s3 in CHI2_TWISTS:
+            for target in CHI2_TARGETS:
                 t0 = time.time()
-                helix = Helix(alpha=ALPHA, radius=RADIUS, chi3=CHI3, s3=s3)
-                try:
-                    problem, guess = anisotropic_force_axis_problem(helix, kind, phase=phase)
-                except ValueError as error:
-                    rows.append({"kind": kind, "phase": phase, "s3": s3, "label": label, "error": str(error)})
-                    continue
-                settings = ContinuationSettings(ds=0.05, ds_max=0.15, max_steps=MAX_STEPS,
-                                                bounds=(min(target, 1.0) - 1e-9, max(target, 1.0) + 1e-9), tol=TOL)
+                problem, guess = anisotropic_force_axis_problem(Helix(alpha=ALPHA, radius=RADIUS, chi3=CHI3, s3=s3),
+                                                                kind, phase=phase)
+                settings = ContinuationSettings(ds=CHI2_DS, ds_max=CHI2_DS_MAX, max_steps=CHI2_MAX_STEPS,
+                                                bounds=(min(target, 1.0) - 1e-9, max(target, 1.0) + 1e-9))
                 engine = Continuation(problem, "chi2", settings)
-                try:
-                    branch = engine.run(engine.start_point(guess), direction=np.sign(target - 1.0))
-                except Exception as error:  # a start that does not converge (a critical twist)
-                    rows.append({"kind": kind, "phase": phase, "s3": s3, "label": label, "error": str(error)})
-                    print(f"({kind}, {phase}) s3 = {s3:.4f} ({label}) chi2 -> {target}: {error}", flush=True)
-                    continue
+                branch = engine.run(engine.start_point(guess), direction=np.sign(target - 1.0))
                 special = [(p.type, p.parameter) for p in branch.points[1:] if p.type in ("BP", "LP")]
-                sigma = [p.sigma_min for p in branch.points]
-                rows.append({"kind": kind, "phase": phase, "s3": s3, "label": label, "target": target,
-                             "special": special, "end": branch.points[-1].parameter, "stop": branch.stop.name,
-                             "sigma_min": min(sigma), "sigma_start": sigma[0]})
-                print(f"({kind}, {phase}) s3 = {s3:.4f} ({label}) chi2 -> {target}: {special} end "
-                      f"{branch.points[-1].parameter:.4f} {branch.stop.name}, min sigma {min(sigma):.3g} "
-                      f"(start {sigma[0]:.3g}) ({time.time() - t0:.0f} s)", flush=True)
+                end = branch.points[-1]
+                rows.append({"kind": kind, "phase": phase, "s3": s3, "target": target, "special": special,
+                             "end": end.parameter, "end_nu": end.solution.nu, "stop": branch.stop.name,
+                             "seconds": round(time.time() - t0, 1)})
+                print(f"({kind}, {phase}) s3 = {s3} chi2 -> {target}: {[(k, round(v, 6)) for k, v in special]} "
+                      f"{branch.stop.name} at chi2 = {end.parameter:.6f}, nu = {end.solution.nu:.6f} "
+                      f"({time.time() - t0:.0f} s)", flush=True)
     return rows
 
 
