@@ -3,7 +3,9 @@ steps along the buckled branch, by rodbvp (compiled kernels, analytic Jacobians,
 pseudo-arclength, test functions, switching) against a naive baseline run here on the
 same branch: solve_bvp with a NumPy right-hand side and finite-difference Jacobians,
 natural-parameter steps in the twist through the same parameter values, no test
-functions.  Prints both times, the ratio and the time per step.
+functions.  Prints both times, the ratio and the time per step.  rodbvp runs as a user runs it,
+under its accuracy policy (``accuracy`` = TOL, the corrector tolerance chosen along the branch
+from the default ``tol``); the baseline's solve_bvp runs at tol = TOL.
 
     python benchmarks/bench_continuation.py
 """
@@ -34,10 +36,11 @@ def rodbvp_branch(twist_free: bool = True):
     problem, guess = greenhill("clamped", 1.0, chi3=1.0, nodes=101, twist_free=twist_free)
     phase_fixed, _ = greenhill("clamped", 1.0, chi3=1.0, nodes=101, fix_rotation=True, twist_free=twist_free)
     engine = Continuation(problem, "twist", ContinuationSettings(ds=0.5, ds_max=1.0, max_steps=60,
-                                                                bounds=(0.0, 9.2), tol=TOL))
+                                                                bounds=(0.0, 9.2), accuracy=TOL))
     trivial = engine.run(engine.start_point(guess))
     bp = trivial.of_type("BP")[0]
-    engine.settings = ContinuationSettings(ds=0.1, ds_max=1.0, max_steps=BUCKLED_STEPS, bounds=(0.0, 20.0), tol=TOL)
+    engine.settings = ContinuationSettings(ds=0.1, ds_max=1.0, max_steps=BUCKLED_STEPS, bounds=(0.0, 20.0),
+                                           accuracy=TOL)
     buckled = engine.switch(trivial, bp, senses=(1.0,), problem=phase_fixed)[0]
     return trivial, buckled
 
