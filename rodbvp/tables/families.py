@@ -43,6 +43,7 @@ from rodbvp.continuation.points import Point
 from rodbvp.exact.helix import Helix
 from rodbvp.exact.predictions import tan_roots
 from rodbvp.problems.helix_problems import FORCE_AXIS_MARGIN, clamped_helix, force_axis_problem, pinned_helix
+from rodbvp.tables.first_order import first_order_change, radius_change
 
 #: The problem whose critical twists are each family's (SPEC section 3): problem (a) gives
 #: families I and III (its odd and even modes), problems (b) and (c) family II; (c) is used,
@@ -72,10 +73,6 @@ SCAN_MESH = np.linspace(T_START, T_END, 41)
 #: Samples of a null mode for its parity (delta rho is smooth: a few per wavelength suffice
 #: for the tabulated QL <= 25; 201 give 8).
 PARITY_SAMPLES = np.linspace(T_START, T_END, 201)
-#: Relative step of the central difference that turns a null mode into the centreline's
-#: first-order displacement (the reconstruction is nonlinear: at alpha = pi/64 the force is
-#: small and rho = sqrt(S^2 - J^2)/|F| curves strongly, so the displacement must be linearised).
-FIRST_ORDER_STEP = 1e-6
 #: Step control of the continuations along the helix branch (scaled arclength), which stay on
 #: it: near a transcritical branch point the other branch crosses at an angle that, in the
 #: scaled coordinates, can be tiny (its mode lives in the small curvature rows), so a long step
@@ -132,19 +129,6 @@ def exponent_wavenumber(problem: BoundaryValueProblem, parameters: dict) -> floa
     core = problem.equations.layout.rows("kappa1", "kappa2", "kappa3", "dS1", "dS2")
     eigenvalues = np.linalg.eigvals(jac_y[np.ix_(core, core)][:, :, 0])
     return float(np.abs(eigenvalues.imag).max() / parameters["L"])
-
-
-def radius_change(problem: BoundaryValueProblem, lin: Linearization, direction: np.ndarray,
-                  parameters: dict, t: np.ndarray) -> np.ndarray:
-    """delta rho(t) along the linearised solution started by ``direction`` (a directional
-    derivative of the cylindrical radius about the force axis)."""
-    trivial = problem.trivial(parameters)
-    y0 = trivial.states(t)
-    dy = lin.perturbation(direction, t)
-    scale = 1e-6 / max(np.abs(dy).max(), 1e-300)
-    nu = trivial.unknowns["nu"]
-    rho = problem.equations.cylindrical_radius
-    return (rho(y0 + scale * dy, nu) - rho(y0 - scale * dy, nu)) / (2 * scale)
 
 
 def parity(values: np.ndarray) -> str:
@@ -212,7 +196,8 @@ def _classify(method: str, name: str, problem: BoundaryValueProblem, parameter: 
     Q = exponent_wavenumber(problem, parameters)
     if name in SUPPORTS:
         return Located(method, name, s3, Q, "", dimension, name, 0, "+" if s3 > 0 else "-")
-    parity_ = parity(radius_change(problem, lin, direction, parameters, PARITY_SAMPLES)) if direction is not None else ""
+    parity_ = (parity(radius_change(problem, parameters, PARITY_SAMPLES, lin.perturbation(direction, PARITY_SAMPLES)))
+               if direction is not None else "")
     family, mode, note = family_mode(name, Q, parameters["L"], parity_)
     tau0 = problem.equations.layout.frame_rate  # the helix problems turn their frame at tau0
     root = "+" if s3 > 2 * tau0 else "-"
@@ -341,8 +326,7 @@ def first_order_mode(name: str, family: str, mode: int, alpha: float, radius: fl
         t = np.linspace(T_START, T_END, points)
         s, nu = parameters["L"] * t, trivial.unknowns["nu"]
         y0, dy = trivial.states(t), lin.perturbation(direction, t)
-        step = FIRST_ORDER_STEP / np.abs(dy).max()
         helix = positions(problem, y0, s, nu)
-        moved = (positions(problem, y0 + step * dy, s, nu) - positions(problem, y0 - step * dy, s, nu)) / (2 * step)
+        moved = first_order_change(lambda y: positions(problem, y, s, nu), y0, dy)
         return helix, moved / np.linalg.norm(moved, axis=0).max(), located
     raise ValueError(f"no critical twist of family {family} n = {mode} found for problem ({name}) at alpha = {alpha:.6g}")

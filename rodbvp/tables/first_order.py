@@ -31,6 +31,26 @@ from rodbvp.exact.helix import Helix
 
 #: Points of the grid on which the mode is fitted.
 FIT_POINTS = 401
+#: Relative step of the central differences that turn a null mode into the first-order change
+#: of a nonlinear measure of the states: the radius, the centreline (the reconstruction is
+#: nonlinear: at alpha = pi/64 the force is small and rho = sqrt(S^2 - J^2)/|F| curves
+#: strongly, so the change must be linearised).
+FIRST_ORDER_STEP = 1e-6
+
+
+def first_order_change(measure, y0: np.ndarray, dy: np.ndarray) -> np.ndarray:
+    """d/de measure(y0 + e dy) at e = 0, by a central difference of relative step
+    FIRST_ORDER_STEP."""
+    step = FIRST_ORDER_STEP / max(np.abs(dy).max(), 1e-300)
+    return (measure(y0 + step * dy) - measure(y0 - step * dy)) / (2 * step)
+
+
+def radius_change(problem: BoundaryValueProblem, parameters: dict, t: np.ndarray, dy: np.ndarray) -> np.ndarray:
+    """delta rho(t), the first-order change of the cylindrical radius about the force axis
+    along the states' change ``dy`` (on t) from the problem's trivial solution."""
+    trivial = problem.trivial(parameters)
+    nu = trivial.unknowns["nu"]
+    return first_order_change(lambda y: problem.equations.cylindrical_radius(y, nu), trivial.states(t), dy)
 
 
 @dataclass(frozen=True)
@@ -90,13 +110,8 @@ def first_order_comparison(problem: BoundaryValueProblem, parameters: dict, lin:
     layout = problem.equations.layout
     t = np.linspace(T_START, T_END, FIT_POINTS)
     s = parameters["L"] * t
-    trivial = problem.trivial(parameters)
-    y0 = trivial.states(t)
     dy = lin.perturbation(direction, t)
-    scale = 1e-6 / max(np.abs(dy).max(), 1e-300)
-    nu = trivial.unknowns["nu"]
-    rho = problem.equations.cylindrical_radius
-    d_rho = (rho(y0 + scale * dy, nu) - rho(y0 - scale * dy, nu)) / (2 * scale)
+    d_rho = radius_change(problem, parameters, t, dy)
     axis = 1.0 if helix.force > 0 else -1.0  # phi, z are taken about F/|F|
     d_kappa = dy[layout.row("kappa2")]  # the Frenet row u2: the change of |kappa| (u = (0, kappa0))
     d_phi, d_z = axis * dy[layout.row("phi")], axis * dy[layout.row("z")]
