@@ -40,6 +40,7 @@ from pathlib import Path
 
 from rodbvp.continuation.observers import Observer
 from rodbvp.runs.config import DEFAULT_OUTPUT_ROOT, Prepared, RunConfig, check_config, load_config, prepare
+from rodbvp.runs.output import FolderTables
 from rodbvp.runs.schema import ConfigError, toml_repr
 from rodbvp.runs.state import DONE, PENDING, RUNNING, STATE_FILE, RunState, StateRecorder, Task
 
@@ -512,7 +513,7 @@ class _Run:
 
 
 # -- reading a run back ------------------------------------------------------------------------
-class RunFolder:
+class RunFolder(FolderTables):
     """A run's output folder, read back: its tables, its config and problems, and the solution
     at any stored point (for figures and notebooks).
 
@@ -536,18 +537,6 @@ class RunFolder:
     @property
     def parameter(self) -> str:
         return self.prepared.config.parameter
-
-    @property
-    def points(self):
-        from rodbvp.continuation.branch import read_points
-
-        return read_points(self.folder)
-
-    @property
-    def special(self):
-        from rodbvp.continuation.branch import read_special_points
-
-        return read_special_points(self.folder)
 
     def origins(self) -> dict[int, tuple[int, int]]:
         """branch -> (parent branch, BP label) of the switched branches."""

@@ -41,6 +41,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from rodbvp.runs.config import DEFAULT_OUTPUT_ROOT, check_config, prepare, read_toml
+from rodbvp.runs.output import FolderTables
 from rodbvp.runs.schema import Checker, ConfigError, toml_repr
 
 #: Sections whose keys a sweep may vary.
@@ -74,7 +75,7 @@ def _with(base: Mapping, values: Mapping) -> dict:
 
 
 @dataclass
-class SweepResult:
+class SweepResult(FolderTables):
     """What a sweep computed: the merged tables are in ``folder``; ``runs`` has one record per
     run (``index``, ``values``, ``status`` "done" or "failed", ``error``, ``points``,
     ``seconds``, ``peak_rss_mib`` of the worker)."""
@@ -85,18 +86,6 @@ class SweepResult:
     @property
     def failures(self) -> list[dict]:
         return [r for r in self.runs if r["status"] != "done"]
-
-    @property
-    def points(self):
-        from rodbvp.continuation.branch import read_points
-
-        return read_points(self.folder)
-
-    @property
-    def special(self):
-        from rodbvp.continuation.branch import read_special_points
-
-        return read_special_points(self.folder)
 
     def report(self) -> str:
         done = len(self.runs) - len(self.failures)
