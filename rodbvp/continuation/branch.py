@@ -59,11 +59,11 @@ class BranchWriter(Observer):
         return self.folder / "special_points.csv"
 
     def solution_path(self, branch: int, point: int) -> Path:
-        return self.folder / "solutions" / f"b{branch}_p{point}.npz"
+        return solution_file(self.folder, branch, point)
 
     def branch_path(self, branch: int) -> Path:
         """What continuing a branch needs besides its points: its scales and amplitude reference."""
-        return self.folder / "solutions" / f"b{branch}_branch.npz"
+        return branch_file(self.folder, branch)
 
     def branch_ids(self):
         """Branch numbers after the highest one already in the folder: 1, 2, ... for a new one."""
@@ -132,9 +132,9 @@ class BranchWriter(Observer):
                 if not later:
                     kept.append(line)
             path.write_text("".join(kept))
-        for stored in (self.folder / "solutions").glob(f"b{branch}_p*.npz"):
-            if int(stored.stem.split("_p")[1]) > last_point:
-                stored.unlink()
+        for point in stored_points(self.folder, branch):
+            if point > last_point:
+                solution_file(self.folder, branch, point).unlink()
         self._next_label = 1 + max([0] + [int(v) for path in (self.points_path, self.special_path)
                                           if path.exists() and path.stat().st_size
                                           for v in pd.read_csv(path, usecols=["label"])["label"].dropna()])
@@ -187,14 +187,35 @@ def read_special_points(folder: Path | str) -> pd.DataFrame:
 def load_branch(folder: Path | str, branch: int) -> dict | None:
     """The scales, amplitude reference and origin stored for a branch (None for folders
     written before they were stored)."""
-    path = Path(folder) / "solutions" / f"b{branch}_branch.npz"
+    path = branch_file(folder, branch)
     if not path.exists():
         return None
     data = np.load(path)
     return {key: data[key] for key in data.files}
 
 
+def solution_file(folder: Path | str, branch: int, point: int) -> Path:
+    """Where the solution at ``point`` of ``branch`` is stored."""
+    return Path(folder) / "solutions" / f"b{branch}_p{point}.npz"
+
+
+def branch_file(folder: Path | str, branch: int) -> Path:
+    """Where a branch's scales, amplitude reference and origin are stored."""
+    return Path(folder) / "solutions" / f"b{branch}_branch.npz"
+
+
+def stored_points(folder: Path | str, branch: int) -> list[int]:
+    """The points of ``branch`` with a stored solution, in order."""
+    return sorted(int(path.stem.split("_p")[1]) for path in (Path(folder) / "solutions").glob(f"b{branch}_p*.npz"))
+
+
 def load_solution(folder: Path | str, branch: int, point: int) -> dict:
-    """Mesh, states and parameters stored for one point."""
-    data = np.load(Path(folder) / "solutions" / f"b{branch}_p{point}.npz")
+    """Mesh, states and parameters stored for one point (FileNotFoundError naming the points
+    that are stored when it is not one of them)."""
+    path = solution_file(folder, branch, point)
+    if not path.exists():
+        stored = stored_points(folder, branch)
+        held = f"points {stored[0]} to {stored[-1]}" if stored else "no points"
+        raise FileNotFoundError(f"{folder} holds no solution for point {point} of branch {branch} (it holds {held})")
+    data = np.load(path)
     return {key: data[key] for key in data.files}

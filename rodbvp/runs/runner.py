@@ -555,12 +555,7 @@ class RunFolder(FolderTables):
         from rodbvp.continuation.arclength import continuation_problem
         from rodbvp.continuation.branch import load_solution
 
-        try:
-            data = load_solution(self.folder, branch, point)
-        except FileNotFoundError:
-            stored = sorted(int(path.stem.split("_p")[1]) for path in (self.folder / "solutions").glob(f"b{branch}_p*.npz"))
-            held = f"points {stored[0]} to {stored[-1]}" if stored else "no points"
-            raise KeyError(f"{self.folder} holds no solution for point {point} of branch {branch} (it holds {held})") from None
+        data = load_solution(self.folder, branch, point)
         extended = continuation_problem(self.problem(branch), self.parameter)
         return Solution(extended, data["t"], data["y"], data["p"])
 
