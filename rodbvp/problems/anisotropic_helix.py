@@ -161,6 +161,8 @@ def anisotropic_force_axis_problem(helix: Helix, kind: str = "a", chi2: float = 
 #: arclength; chi2 is of order 1 and the branch is regular off the isotropic critical twists).
 SWITCH_TOL = 1e-7
 SWITCH_DS, SWITCH_DS_MAX, SWITCH_MAX_STEPS = 0.05, 0.25, 100
+#: The lower bound of a continuation in chi2 from 1 upwards (any value below 1 and above 0).
+SWITCH_LOWER_BOUND = 0.5
 
 
 def switch_on_anisotropy(helix: Helix, kind: str = "a", chi2: float = 1.05, phase: str = "start",
@@ -185,7 +187,8 @@ def switch_on_anisotropy(helix: Helix, kind: str = "a", chi2: float = 1.05, phas
     from rodbvp.continuation.engine import ContinuationError
 
     problem, guess = anisotropic_force_axis_problem(helix, kind, phase=phase, length=length, nodes=nodes)
-    lower, upper = (chi2, 1.0) if chi2 < 1.0 else (0.5 * min(chi2, 1.0), chi2)
+    # towards chi2 > 1 the lower bound only keeps the start (chi2 = 1) off a bound
+    lower, upper = (chi2, 1.0) if chi2 < 1.0 else (SWITCH_LOWER_BOUND, chi2)
     settings = ContinuationSettings(ds=SWITCH_DS, ds_max=SWITCH_DS_MAX, max_steps=SWITCH_MAX_STEPS,
                                     bounds=(lower, upper), tol=tol)
     engine = Continuation(problem, CHI2, settings)
