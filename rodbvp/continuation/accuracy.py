@@ -7,7 +7,7 @@ the loads and in the twist.  With ``adapt_tol``, every accepted point carries an
 of its error**, and the tolerance of the next corrector is chosen from it:
 
 * **the estimate** (Richardson): the same corrector -- the same arclength condition -- is
-  solved again on the point's mesh with every other node removed, with Newton to NEWTON_POLISH_TOL.
+  solved again on the point's mesh with every other node removed, with Newton to round-off.
   solve_bvp's collocation (Lobatto IIIA, three stages) is of order COLLOCATION_ORDER = 4 at the
   mesh nodes, and the parameters are global unknowns of the same system, so halving a mesh in
   the asymptotic range multiplies their error by 2^4.  solve_bvp's meshes are graded and not
@@ -26,7 +26,7 @@ of its error**, and the tolerance of the next corrector is chosen from it:
 
 On a branch that the discretisation represents exactly (a helix or a straight rod in their
 frames) the estimate is round-off and the tolerance stays at ``tol``: the accepted points are
-polished anyway (:data:`~rodbvp.continuation.step.NEWTON_POLISH_TOL`).  Looser
+polished to round-off anyway (:data:`~rodbvp.continuation.step.NEWTON_ROUNDOFF_TOL`).  Looser
 than that would buy nothing there and costs near branch points: measured on the helix of
 alpha = 0.04 (problem (a)), correctors at 1e-4 converged off the helix next to its family III
 BP and the located BP moved by 3e-8.  The special points are located by correctors at the
@@ -43,7 +43,7 @@ import numpy as np
 from rodbvp.bvp.solve import Solution, solve
 from rodbvp.continuation.arclength import ArclengthProblem, point_vector
 from rodbvp.continuation.points import BranchScales
-from rodbvp.continuation.step import NEWTON_POLISH_TOL, polished
+from rodbvp.continuation.step import NEWTON_ROUNDOFF_TOL, polished
 
 #: Order of solve_bvp's collocation at the mesh nodes (and of its unknown parameters).
 COLLOCATION_ORDER = 4
@@ -76,7 +76,7 @@ def error_estimate(problem: ArclengthProblem, solution: Solution, scales: Branch
     mesh = coarse_mesh(solution.t)
     # the checks of the coarse corrector allow its larger residual (2^RESIDUAL_ORDER times)
     coarse = solve(problem, (mesh, solution(mesh), solution.p), tol=tol * 2 ** RESIDUAL_ORDER, fixed_mesh=True,
-                   newton_tol=NEWTON_POLISH_TOL)
+                   newton_tol=NEWTON_ROUNDOFF_TOL)
     if not coarse.converged:
         return np.inf
     fine_u, coarse_u = point_vector(solution.y, solution.p), point_vector(coarse.y, coarse.p)

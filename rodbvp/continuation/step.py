@@ -24,22 +24,14 @@ from rodbvp.continuation.points import BranchScales, Point
 #: A corrector may grow the mesh by at most this factor before the step is rejected: one
 #: that needs many more nodes than its predictor has gone astray (the step was too long).
 MESH_GROWTH_LIMIT = 2
-#: Newton's tolerance of the correctors that locate special points (collocation residual and
-#: end conditions; 100 eps is the smallest solve_bvp accepts).  solve_bvp stops Newton at
-#: residuals ~ tol, and near a branch point a corrector stopped at residual r lies ~ r / sigma
-#: off the branch along the bifurcation mode: at a transcritical point that moves the BP test
-#: at first order, enough to flip its sign at a point 0.006 from the root (problem (c) at
-#: alpha = pi/64, where every singular value is small).
+#: Newton's tolerance of the polishing pass (collocation residual and end conditions; 100 eps
+#: is the smallest solve_bvp accepts).  solve_bvp stops Newton at residuals ~ tol, and near a
+#: branch point a corrector stopped at residual r lies ~ r / sigma off the branch along the
+#: bifurcation mode: at a transcritical point that moves the BP test at first order, enough to
+#: flip its sign at a point 0.006 from the root (problem (c) at alpha = pi/64, where every
+#: singular value is small).  Each accepted corrector is therefore polished on its own mesh to
+#: round-off: one more Newton pass, quadratically convergent from there.
 NEWTON_ROUNDOFF_TOL = 100 * np.finfo(float).eps
-#: Newton's tolerance of the polishing pass that every accepted corrector gets on its own mesh
-#: (and of the coarse corrector of the error estimate).  solve_bvp ends Newton when the
-#: collocation residual is below (2/3)(5e-2) h tol (1 + |f|): at NEWTON_ROUNDOFF_TOL that test
-#: is at the residual's own round-off, so Newton runs on to its fourth Jacobian; at 1e-11 it
-#: stops at a relative residual of 3e-13, one or two quadratically convergent iterations after
-#: a converged corrector, 1e-3 of the tightest corrector tolerance the accuracy policy uses.
-#: Measured: LU factorisations per polish 4.0 -> 1.0 on the family I helix run, 4.0 -> 2.4 on
-#: Greenhill's clamped rod, every BP unchanged to 11 digits.
-NEWTON_POLISH_TOL = 1e-11
 #: Growth of the collocation residual when the mesh is halved (third order), and the
 #: fraction of the tolerance the coarsened residual may reach.
 COARSENING_GAIN = 8.0
@@ -122,9 +114,9 @@ def correct(extended: BoundaryValueProblem, origin: Point, direction: np.ndarray
 
 
 def polished(problem: ArclengthProblem, solution: Solution, tol: float) -> Solution:
-    """``solution`` solved again on its own mesh with Newton to NEWTON_POLISH_TOL, keeping the
-    corrector's iteration count; itself if that fails."""
-    result = solve(problem, solution, tol=tol, fixed_mesh=True, newton_tol=NEWTON_POLISH_TOL)
+    """``solution`` solved again on its own mesh with Newton to round-off
+    (NEWTON_ROUNDOFF_TOL), keeping the corrector's iteration count; itself if that fails."""
+    result = solve(problem, solution, tol=tol, fixed_mesh=True, newton_tol=NEWTON_ROUNDOFF_TOL)
     if not result.converged:
         return solution
     result.niter = solution.niter  # the step control reads the corrector's effort
