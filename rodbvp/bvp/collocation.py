@@ -1,0 +1,298 @@
+"""Newton's method on a fixed mesh for solve_bvp's own collocation equations.
+
+``scipy.integrate.solve_bvp`` discretises y' = f(t, y, p) by the three-stage Lobatto IIIA
+collocation of Kierzenka & Shampine (ACM TOMS 27, 2001): on every mesh interval
+[t_i, t_i+1] of length h_i the cubic Hermite interpolant of the nodal values and slopes meets
+the equations at the midpoint,
+
+    y_i+1/2 = (y_i + y_i+1) / 2 - h_i (f_i+1 - f_i) / 8,
+    0 = y_i+1 - y_i - h_i (f_i + 4 f_i+1/2 + f_i+1) / 6,
+
+with the end conditions bc(y_0, y_m-1, p) = 0 closing the system.  :func:`newton_on_mesh`
+solves exactly these equations, so its solution is solve_bvp's on the same mesh; what differs
+is how Newton ends.  solve_bvp stops when the collocation residual is 1.5 orders below its
+tolerance; asked for round-off (the polishing passes of the continuation, which remove the
+r / sigma offset of a corrector near a branch point) that test is out of reach, and it spends
+its whole budget of four factorisations and eight iterations, with a line search at every
+step that cannot decrease a residual at round-off.  Here:
+
+* the Jacobian is factorised once and reused (a chord iteration) while each correction is at
+  most CHORD_RATE times the previous one; it is refactorised where the contraction is slower,
+  and where a correction would not be smaller than the last (a stale Jacobian);
+* Newton ends at the round-off floor: when a correction no longer decreases and the last one
+  was no larger than the correction that round-off in the residual alone causes
+  (:func:`_roundoff_correction`, one more back substitution per factorisation).  Below that
+  level a slow contraction is noise, not a stale Jacobian, and costs no factorisation.
+  Corrections are measured as max |dy| / (1 + |y|) over the states and the unknown
+  parameters, solve_bvp's own relative scale.  A correction that grows right after a
+  factorisation above that level ends the iteration short of the floor, and the result says so.
+
+The Jacobian of the collocation system (the bordered almost-block-diagonal matrix of the
+reference's p. 306) is assembled in compiled code straight into compressed columns.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from numba import njit
+from scipy.interpolate import CubicHermiteSpline
+from scipy.sparse import csc_matrix
+from scipy.sparse.linalg import splu
+
+from rodbvp.bvp.problem import BoundaryValueProblem
+
+#: A chord iteration keeps its factorisation while every correction is at most this fraction
+#: of the one before (linear convergence at rate 1/2 or better, the usual bound of a
+#: simplified Newton method); a slower contraction refactorises at the current iterate.
+CHORD_RATE = 0.5
+#: Newton iterations at most (factorisations and chord steps together; solve_bvp allows 8).
+NEWTON_MAX_ITERATIONS = 8
+#: The unit round-off, the relative error of one rounding.
+ROUNDOFF = float(np.finfo(float).eps)
+#: Seed of the random signs of the round-off residual (:func:`_roundoff_correction`): a fixed
+#: seed keeps every solve reproducible.
+NOISE_SEED = 0
+#: solve_bvp adds two nodes, not one, to an interval whose RMS residual is this many times tol.
+REFINE_TWICE = 100.0
+#: Lobatto points of the RMS residual estimate: the midpoint +- h sqrt(3/7) / 2, with the
+#: weights 32/45 (midpoint) and 49/90 (each side) of the five-point Lobatto rule on [-1, 1],
+#: halved for the mean over the interval (solve_bvp's estimate, reproduced).
+LOBATTO_OFFSET = 0.5 * np.sqrt(3.0 / 7.0)
+LOBATTO_WEIGHTS = (32.0 / 45.0, 49.0 / 90.0)
+
+
+@njit(cache=True)
+def _jacobian_csc(h, df_dy, df_dy_mid, df_dp, df_dp_mid, dbc_dya, dbc_dyb, dbc_dp):
+    """(data, indices, indptr) of the collocation system's Jacobian in compressed columns.
+
+    Unknowns are ordered node by node (y_0, ..., y_m-1) and then p; rows are the m - 1
+    interval residuals and then the n + k end conditions.  The blocks (Kierzenka & Shampine,
+    p. 306, with y_i+1/2 differentiated through its f_i, f_i+1 terms):
+    d/dy_i = -I - h/6 (A_i + 2 M_i) - h^2/12 M_i A_i, d/dy_i+1 = I - h/6 (A_i+1 + 2 M_i)
+    + h^2/12 M_i A_i+1, d/dp = -h/6 (B_i + B_i+1 + 4 (C_i + h/8 M_i (B_i - B_i+1))), with A, B
+    df/dy, df/dp at the nodes and M, C at the midpoints.
+    """
+    n, _, m = df_dy.shape
+    k = df_dp.shape[1]
+    rows_bc = n + k
+    bc_row0 = (m - 1) * n
+    nnz = 2 * (m - 1) * n * n + 2 * rows_bc * n + ((m - 1) * n + rows_bc) * k
+    data = np.empty(nnz)
+    indices = np.empty(nnz, dtype=np.int32)
+    indptr = np.empty(m * n + k + 1, dtype=np.int32)
+    # the interval blocks, D0[i] = d res_i / d y_i and D1[i] = d res_i / d y_i+1, P[i] = d res_i / d p
+    D0 = np.empty((m - 1, n, n))
+    D1 = np.empty((m - 1, n, n))
+    P = np.empty((m - 1, n, k))
+    for i in range(m - 1):
+        hi = h[i]
+        for r in range(n):
+            for c in range(n):
+                left = 0.0
+                right = 0.0
+                for s in range(n):
+                    left += df_dy_mid[r, s, i] * df_dy[s, c, i]
+                    right += df_dy_mid[r, s, i] * df_dy[s, c, i + 1]
+                D0[i, r, c] = -hi / 6.0 * (df_dy[r, c, i] + 2.0 * df_dy_mid[r, c, i]) - hi * hi / 12.0 * left
+                D1[i, r, c] = -hi / 6.0 * (df_dy[r, c, i + 1] + 2.0 * df_dy_mid[r, c, i]) + hi * hi / 12.0 * right
+            D0[i, r, r] -= 1.0
+            D1[i, r, r] += 1.0
+            for c in range(k):
+                coupled = 0.0
+                for s in range(n):
+                    coupled += df_dy_mid[r, s, i] * (df_dp[s, c, i] - df_dp[s, c, i + 1])
+                P[i, r, c] = -hi / 6.0 * (df_dp[r, c, i] + df_dp[r, c, i + 1]
+                                          + 4.0 * (df_dp_mid[r, c, i] + 0.125 * hi * coupled))
+    pos = 0
+    col = 0
+    for j in range(m):
+        for c in range(n):
+            indptr[col] = pos
+            if j >= 1:  # residual of interval j - 1 (y_j is its right end)
+                for r in range(n):
+                    indices[pos] = (j - 1) * n + r
+                    data[pos] = D1[j - 1, r, c]
+                    pos += 1
+            if j <= m - 2:  # residual of interval j (y_j is its left end)
+                for r in range(n):
+                    indices[pos] = j * n + r
+                    data[pos] = D0[j, r, c]
+                    pos += 1
+            if j == 0 or j == m - 1:
+                for r in range(rows_bc):
+                    indices[pos] = bc_row0 + r
+                    data[pos] = dbc_dya[r, c] if j == 0 else dbc_dyb[r, c]
+                    pos += 1
+            col += 1
+    for c in range(k):
+        indptr[col] = pos
+        for i in range(m - 1):
+            for r in range(n):
+                indices[pos] = i * n + r
+                data[pos] = P[i, r, c]
+                pos += 1
+        for r in range(rows_bc):
+            indices[pos] = bc_row0 + r
+            data[pos] = dbc_dp[r, c]
+            pos += 1
+        col += 1
+    indptr[col] = pos
+    return data, indices, indptr
+
+
+@dataclass
+class CollocationState:
+    """The collocation equations evaluated at (y, p): residual vector (intervals node by node,
+    then the end conditions), the midpoint states and the right-hand sides."""
+
+    residual: np.ndarray
+    y_mid: np.ndarray
+    f: np.ndarray
+    f_mid: np.ndarray
+    col_res: np.ndarray
+
+
+class CollocationSystem:
+    """solve_bvp's collocation equations of ``problem`` on the fixed mesh ``t``."""
+
+    def __init__(self, problem: BoundaryValueProblem, t: np.ndarray) -> None:
+        self.problem = problem
+        self.t = np.asarray(t, dtype=float)
+        self.h = np.diff(self.t)
+        self.t_mid = self.t[:-1] + 0.5 * self.h
+
+    def evaluate(self, y: np.ndarray, p: np.ndarray) -> CollocationState:
+        fun, h = self.problem.fun, self.h
+        f = fun(self.t, y, p)
+        y_mid = 0.5 * (y[:, 1:] + y[:, :-1]) - 0.125 * h * (f[:, 1:] - f[:, :-1])
+        f_mid = fun(self.t_mid, y_mid, p)
+        col_res = y[:, 1:] - y[:, :-1] - h / 6.0 * (f[:, :-1] + f[:, 1:] + 4.0 * f_mid)
+        bc = self.problem.bc(y[:, 0], y[:, -1], p)
+        return CollocationState(np.concatenate([col_res.ravel(order="F"), bc]), y_mid, f, f_mid, col_res)
+
+    def jacobian(self, y: np.ndarray, p: np.ndarray, state: CollocationState) -> csc_matrix:
+        df_dy, df_dp = self.problem.fun_jac(self.t, y, p)
+        df_dy_mid, df_dp_mid = self.problem.fun_jac(self.t_mid, state.y_mid, p)
+        dbc_dya, dbc_dyb, dbc_dp = self.problem.bc_jac(y[:, 0], y[:, -1], p)
+        n, m = y.shape
+        k = p.size
+        if k == 0:
+            df_dp, df_dp_mid = np.zeros((n, 0, m)), np.zeros((n, 0, m - 1))
+            dbc_dp = np.zeros((n, 0))
+        data, indices, indptr = _jacobian_csc(self.h, np.ascontiguousarray(df_dy), np.ascontiguousarray(df_dy_mid),
+                                              np.ascontiguousarray(df_dp), np.ascontiguousarray(df_dp_mid),
+                                              np.ascontiguousarray(dbc_dya), np.ascontiguousarray(dbc_dyb),
+                                              np.ascontiguousarray(dbc_dp))
+        size = n * m + k
+        return csc_matrix((data, indices, indptr), shape=(size, size))
+
+    def rms_residuals(self, y: np.ndarray, p: np.ndarray, state: CollocationState) -> np.ndarray:
+        """solve_bvp's RMS relative residual of the cubic Hermite solution on each interval
+        (five-point Lobatto quadrature of |y' - f|^2 / (1 + |f|)^2; the midpoint residual is
+        1.5 col_res / h)."""
+        spline = CubicHermiteSpline(self.t, y, state.f, axis=1)
+        offset = LOBATTO_OFFSET * self.h
+        middle = 1.5 * state.col_res / self.h / (1.0 + np.abs(state.f_mid))
+        total = LOBATTO_WEIGHTS[0] * np.sum(middle ** 2, axis=0)
+        for side in (offset, -offset):
+            ts = self.t_mid + side
+            fs = self.problem.fun(ts, spline(ts), p)
+            r = (spline(ts, 1) - fs) / (1.0 + np.abs(fs))
+            total += LOBATTO_WEIGHTS[1] * np.sum(r ** 2, axis=0)
+        return np.sqrt(0.5 * total)
+
+
+@dataclass
+class MeshNewtonResult:
+    """The outcome of :func:`newton_on_mesh`: the last iterate, its residuals, and the effort."""
+
+    y: np.ndarray
+    p: np.ndarray
+    state: CollocationState
+    rms_residuals: np.ndarray
+    iterations: int
+    factorizations: int
+    last_correction: float
+    singular: bool
+    #: whether Newton ended at the round-off floor (else it ran out of iterations or diverged)
+    at_roundoff: bool
+
+
+def _relative_size(step: np.ndarray, y: np.ndarray, p: np.ndarray) -> float:
+    values = np.concatenate([y.ravel(order="F"), p])
+    return float(np.max(np.abs(step) / (1.0 + np.abs(values)))) if step.size else 0.0
+
+
+def _roundoff_correction(lu, jac: csc_matrix, y: np.ndarray, p: np.ndarray) -> float:
+    """The relative size of the Newton correction that round-off in the residual alone causes:
+    J^-1 applied to eps |J| |x| (the componentwise scale of the residual's terms, as in Oettli
+    and Prager's backward error) with signs drawn at random from a fixed seed, NOISE_SEED."""
+    x = np.concatenate([y.ravel(order="F"), p])
+    scale = ROUNDOFF * (abs(jac) @ np.abs(x))
+    signs = np.where(np.random.default_rng(NOISE_SEED).random(x.size) < 0.5, -1.0, 1.0)
+    return _relative_size(lu.solve(scale * signs), y, p)
+
+
+def newton_on_mesh(problem: BoundaryValueProblem, t: np.ndarray, y: np.ndarray, p: np.ndarray,
+                   max_iterations: int = NEWTON_MAX_ITERATIONS) -> MeshNewtonResult:
+    """Solve the collocation equations of ``problem`` on the mesh ``t`` from (y, p) with a chord
+    Newton iteration to the round-off floor (module docstring).  ``at_roundoff`` says whether
+    it got there; whether the result solves the problem is for the caller's checks to say."""
+    system = CollocationSystem(problem, t)
+    y, p = np.array(y, dtype=float), np.array(p, dtype=float)
+    n, m = y.shape
+    state = system.evaluate(y, p)
+    lu, fresh, singular, floor = None, False, False, 0.0
+    previous = np.inf  # the size of the last correction applied
+    iterations = factorizations = 0
+    while iterations < max_iterations:
+        if lu is None:
+            jac = system.jacobian(y, p, state)
+            try:
+                lu = splu(jac)
+            except RuntimeError:  # exactly singular
+                singular = True
+                break
+            factorizations += 1
+            fresh = True
+            floor = _roundoff_correction(lu, jac, y, p)
+        step = -lu.solve(state.residual)
+        iterations += 1
+        size = _relative_size(step, y, p)
+        if not np.isfinite(size):
+            singular = True
+            break
+        if size >= previous:  # no contraction: the floor, a stale Jacobian, or divergence
+            if fresh or previous <= floor:
+                break
+            lu = None
+            continue
+        y = y + step[:n * m].reshape((n, m), order="F")
+        p = p + step[n * m:]
+        state = system.evaluate(y, p)
+        slow = size > CHORD_RATE * previous
+        previous, fresh = size, False
+        if size <= ROUNDOFF:  # smaller than one rounding of every value
+            break
+        if slow:
+            lu = None
+    return MeshNewtonResult(y, p, state, system.rms_residuals(y, p, state), iterations, factorizations,
+                            previous, singular, not singular and previous <= floor)
+
+
+def refined_mesh(t: np.ndarray, rms_residuals: np.ndarray, tol: float) -> np.ndarray:
+    """solve_bvp's refinement of the mesh t: one node in the middle of every interval whose
+    RMS residual exceeds tol, two (at its thirds) where it exceeds REFINE_TWICE x tol."""
+    h = np.diff(t)
+    once = np.flatnonzero((rms_residuals > tol) & (rms_residuals < REFINE_TWICE * tol))
+    twice = np.flatnonzero(rms_residuals >= REFINE_TWICE * tol)
+    added = [t[once] + 0.5 * h[once], t[twice] + h[twice] / 3.0, t[twice] + 2.0 * h[twice] / 3.0]
+    return np.sort(np.concatenate([t, *added]))
+
+
+def interpolated(t: np.ndarray, result: MeshNewtonResult, mesh: np.ndarray) -> np.ndarray:
+    """The states of ``result`` (on the mesh t) on another mesh, by its cubic Hermite
+    interpolant (the collocation solution itself)."""
+    return CubicHermiteSpline(t, result.y, result.state.f, axis=1)(mesh)

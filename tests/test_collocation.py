@@ -1,0 +1,90 @@
+"""The fixed-mesh Newton solver against solve_bvp (the same discretisation, solved
+independently) and against finite differences of its own residual."""
+
+import numpy as np
+import pytest
+from scipy.integrate import solve_bvp
+
+from rodbvp.bvp.collocation import CollocationSystem, newton_on_mesh
+from rodbvp.bvp.solve import solve
+from rodbvp.exact.helix import Helix
+from rodbvp.problems.helix_problems import clamped_helix
+from rodbvp.problems.straight_rod import elastica_load, elastica_pinned, greenhill
+
+#: The relative step of the central differences, and the agreement they reach with it
+#: (truncation ~ step^2, round-off ~ eps / step).
+FD_STEP = 1e-6
+FD_TOL = 1e-7
+
+
+def _buckled_elastica():
+    problem, guess = elastica_pinned(elastica_load(1.5), amplitude=1.35)
+    return problem, solve(problem, guess, tol=1e-6)
+
+
+def _twisted_helix():
+    problem, guess = clamped_helix(Helix(alpha=0.6, radius=1.3, chi3=2 / 3, s3=1.2))
+    return problem, solve(problem, guess, tol=1e-6)
+
+
+def _twisted_rod():
+    """Greenhill's clamped rod, its states nudged off the straight rod (13 states with the frame)."""
+    problem, (t, y, p) = greenhill("clamped", twist=5.0)
+    y = y + 1e-2 * np.cos(np.pi * t)
+    return problem, solve(problem, (t, y, p), tol=1e-6)
+
+
+CASES = {"elastica": _buckled_elastica, "helix": _twisted_helix, "greenhill": _twisted_rod}
+
+
+@pytest.mark.parametrize("case", CASES)
+def test_collocation_jacobian_matches_finite_differences(case, rng):
+    problem, solution = CASES[case]()
+    assert solution.converged, solution.failure
+    system = CollocationSystem(problem, solution.t)
+    y = solution.y + 1e-3 * rng.standard_normal(solution.y.shape)  # off the solution, all blocks at work
+    p = solution.p * (1 + 1e-3)
+    jac = system.jacobian(y, p, system.evaluate(y, p)).toarray()
+    n, m = y.shape
+    x = np.concatenate([y.ravel(order="F"), p])
+    columns = rng.choice(x.size, size=min(x.size, 60), replace=False)
+    for col in np.union1d(columns, np.arange(x.size - p.size, x.size)):  # every parameter column
+        step = FD_STEP * (1.0 + abs(x[col]))
+        plus, minus = x.copy(), x.copy()
+        plus[col] += step
+        minus[col] -= step
+        res = [system.evaluate(v[:n * m].reshape((n, m), order="F"), v[n * m:]).residual for v in (plus, minus)]
+        np.testing.assert_allclose(jac[:, col], (res[0] - res[1]) / (2 * step), atol=FD_TOL * (1 + np.abs(jac).max()))
+
+
+@pytest.mark.parametrize("case", CASES)
+def test_newton_on_mesh_finds_solve_bvps_solution(case, rng):
+    """From a perturbed guess on solve_bvp's mesh, Newton lands on what solve_bvp itself
+    finds on that mesh at its tightest tolerance, and its interval residuals are solve_bvp's."""
+    problem, solution = CASES[case]()
+    t = solution.t
+    reference = solve_bvp(problem.fun, problem.bc, t, solution.y, solution.p, fun_jac=problem.fun_jac,
+                          bc_jac=problem.bc_jac, tol=1e-12, bc_tol=1e-12, max_nodes=t.size)
+    assert reference.x.size == t.size
+    guess = solution.y * (1 + 1e-4 * rng.standard_normal(solution.y.shape))
+    result = newton_on_mesh(problem, t, guess, solution.p)
+    assert not result.singular
+    scale = 1 + np.abs(reference.y)
+    assert np.max(np.abs(result.y - reference.y) / scale) < 1e-11
+    np.testing.assert_allclose(result.p, reference.p, rtol=1e-11)
+    system = CollocationSystem(problem, t)
+    residuals = system.rms_residuals(reference.y, reference.p, system.evaluate(reference.y, reference.p))
+    np.testing.assert_allclose(residuals, reference.rms_residuals, rtol=1e-6, atol=1e-15)
+
+
+@pytest.mark.parametrize("case", CASES)
+def test_polish_of_a_converged_corrector_takes_one_factorisation(case):
+    """From a converged solution Newton needs one factorisation and ends at round-off: the
+    last correction is no larger than round-off's, and one more would change nothing."""
+    problem, solution = CASES[case]()
+    result = newton_on_mesh(problem, solution.t, solution.y, solution.p)
+    assert result.factorizations == 1
+    again = newton_on_mesh(problem, solution.t, result.y, result.p)
+    scale = 1 + np.abs(result.y)
+    assert np.max(np.abs(again.y - result.y) / scale) < 1e-13
+    assert np.max(np.abs(result.state.col_res)) < 1e-13 * (1 + np.abs(result.y).max())
