@@ -16,6 +16,7 @@ import numpy as np
 from scipy.integrate import simpson, solve_bvp
 from scipy.interpolate import CubicHermiteSpline
 
+from rodbvp.bvp.collocation import interpolated, newton_on_mesh, refined_mesh
 from rodbvp.bvp.problem import T_END, T_START, BoundaryValueProblem
 
 #: Default collocation tolerance handed to solve_bvp (its relative residual).
@@ -31,6 +32,9 @@ CHECK_FACTOR = 1e3
 #: end without meeting the end-condition tolerance.
 MAX_NODES_STATUS = 1
 BC_TOL_STATUS = 3
+#: solve_bvp's Newton tolerance where round-off is asked for and Newton on the mesh did not get
+#: there (100 eps is the smallest solve_bvp accepts).
+SOLVE_BVP_ROUNDOFF_TOL = 100 * np.finfo(float).eps
 
 
 class ConvergenceError(RuntimeError):
@@ -177,7 +181,7 @@ def _verdict(diagnostics: dict[str, float], tol: float) -> str:
 
 def solve(problem: BoundaryValueProblem, guess, tol: float = DEFAULT_TOL,
           max_nodes: int = DEFAULT_MAX_NODES, raise_on_failure: bool = False,
-          verbose: int = 0, fixed_mesh: bool = False, newton_tol: float | None = None) -> Solution:
+          verbose: int = 0, fixed_mesh: bool = False, roundoff: bool = False) -> Solution:
     """Solve ``problem`` from ``guess``.
 
     Parameters
@@ -199,17 +203,21 @@ def solve(problem: BoundaryValueProblem, guess, tol: float = DEFAULT_TOL,
         Keep the guess's mesh: solve the collocation equations on it without refining (the
         correctors that locate special points use one mesh, so that the test functions are
         smooth functions of the parameter); the checks decide whether it is fine enough.
-    newton_tol : float, optional
-        With ``fixed_mesh``: solve the collocation equations and the end conditions to this
-        tolerance (tighter than ``tol``, which the checks still use).  Near a branch point the
-        Jacobian is nearly singular and a Newton iterate stopped at residual r sits ~ r / sigma
-        off the solution along the bifurcation mode; the correctors that locate it stop at
-        round-off instead.
+    roundoff : bool
+        Solve the collocation equations to round-off (tol still sets the mesh and the checks).
+        Near a branch point the Jacobian is nearly singular and a Newton iterate stopped at
+        residual r sits ~ r / sigma off the solution along the bifurcation mode; the
+        continuation's correctors stop at round-off instead.  Newton
+        (:func:`rodbvp.bvp.collocation.newton_on_mesh`) runs on the guess's mesh, refined as
+        solve_bvp would refine it (unless ``fixed_mesh``) until every interval's RMS residual
+        is within tol; the result stands when Newton gets to round-off on every mesh and it
+        passes the checks.  Otherwise solve_bvp solves (and refines), and its result is
+        brought to round-off on its final mesh.
 
     Returns
     -------
     Solution
-        ``converged`` says whether solve_bvp succeeded and every check passed, ``failure``
+        ``converged`` says whether the solve succeeded and every check passed, ``failure``
         says why not.
 
     Examples
@@ -230,7 +238,26 @@ def solve(problem: BoundaryValueProblem, guess, tol: float = DEFAULT_TOL,
     p = np.asarray(p, dtype=float)
     if y.shape != (problem.equations.layout.n, t.size):
         raise ValueError(f"guess has shape {y.shape}, the problem needs ({problem.equations.layout.n}, {t.size})")
-    newton = tol if newton_tol is None or not fixed_mesh else newton_tol
+    if roundoff:
+        direct = _solve_on_mesh(problem, t, y, p, tol, None if fixed_mesh else tol, max_nodes)
+        if direct is not None:
+            return direct
+    solution = _solve_bvp(problem, t, y, p, tol, max_nodes, verbose, fixed_mesh, roundoff)
+    if roundoff and not fixed_mesh and solution.converged:
+        polished = _solve_on_mesh(problem, solution.t, solution.y, solution.p, tol)
+        if polished is not None:
+            polished.niter = solution.niter  # the step control reads the refinement's effort
+            solution = polished
+    if raise_on_failure and not solution.converged:
+        raise ConvergenceError(solution.failure, solution)
+    return solution
+
+
+def _solve_bvp(problem: BoundaryValueProblem, t: np.ndarray, y: np.ndarray, p: np.ndarray, tol: float,
+               max_nodes: int, verbose: int, fixed_mesh: bool, roundoff: bool) -> Solution:
+    """solve_bvp from (t, y, p), checked (on a fixed mesh asked for round-off: Newton to
+    SOLVE_BVP_ROUNDOFF_TOL, the fallback where :func:`newton_on_mesh` does not get there)."""
+    newton = SOLVE_BVP_ROUNDOFF_TOL if roundoff and fixed_mesh else tol
     result = solve_bvp(problem.fun, problem.bc, t, y, p if p.size else None, tol=newton,
                        max_nodes=t.size if fixed_mesh else max_nodes, fun_jac=problem.fun_jac,
                        bc_jac=problem.bc_jac, verbose=verbose, bc_tol=newton)
@@ -241,7 +268,7 @@ def solve(problem: BoundaryValueProblem, guess, tol: float = DEFAULT_TOL,
     # on a fixed mesh, "the maximum number of mesh nodes is exceeded" only says that
     # solve_bvp would refine, and with a Newton tolerance at round-off its iterations may end
     # short of it: the solution on the mesh stands if it passes the checks
-    refused = (MAX_NODES_STATUS, BC_TOL_STATUS) if newton_tol is not None else (MAX_NODES_STATUS,)
+    refused = (MAX_NODES_STATUS, BC_TOL_STATUS) if newton != tol else (MAX_NODES_STATUS,)
     refinement_refused = fixed_mesh and result.status in refused
     failure = "" if result.success or refinement_refused else f"solve_bvp: {result.message}"
     if solution.failure:
@@ -253,9 +280,34 @@ def solve(problem: BoundaryValueProblem, guess, tol: float = DEFAULT_TOL,
         solution.converged = False
         solution.failure = (f"{problem.name}: not converged: {failure}. Try a better guess (a nearby "
                             "solution), a smaller continuation step, a looser tol or more nodes.")
-        if raise_on_failure:
-            raise ConvergenceError(solution.failure, solution)
     return solution
+
+
+def _solve_on_mesh(problem: BoundaryValueProblem, t: np.ndarray, y: np.ndarray, p: np.ndarray,
+                   tol: float, residual_tol: float | None = None, max_nodes: int = DEFAULT_MAX_NODES
+                   ) -> Solution | None:
+    """solve_bvp's collocation equations solved by Newton to round-off
+    (:func:`rodbvp.bvp.collocation.newton_on_mesh`) and checked at ``tol``: on the mesh t, or,
+    with ``residual_tol``, refined as solve_bvp refines (:func:`refined_mesh`) until every
+    interval's RMS residual is within it.  None when Newton does not reach round-off, the mesh
+    would need more than ``max_nodes``, or the result fails a check."""
+    rounds = 0
+    while True:
+        result = newton_on_mesh(problem, t, y, p)
+        rounds += 1
+        if result.singular or not result.at_roundoff:
+            return None
+        if residual_tol is None or np.max(result.rms_residuals) <= residual_tol:
+            break
+        mesh = refined_mesh(t, result.rms_residuals, residual_tol)
+        if mesh.size > max_nodes:
+            return None
+        t, y, p = mesh, interpolated(t, result, mesh), result.p
+    message = (f"Newton to round-off in {rounds} round(s) of solve_bvp's refinement, {result.iterations} "
+               f"iterations and {result.factorizations} factorisations in the last")
+    solution = Solution(problem, t, result.y, result.p, 0, message, rounds, interval_residuals=result.rms_residuals)
+    solution.diagnostics = check(solution, tol)
+    return None if _verdict(solution.diagnostics, tol) or not solution.converged else solution
 
 
 def solution_from_states(problem: BoundaryValueProblem, t: np.ndarray, y: np.ndarray,

@@ -26,7 +26,7 @@ of its error**, and the tolerance of the next corrector is chosen from it:
 
 On a branch that the discretisation represents exactly (a helix or a straight rod in their
 frames) the estimate is round-off and the tolerance stays at ``tol``: the accepted points are
-polished to round-off anyway (:data:`~rodbvp.continuation.step.NEWTON_ROUNDOFF_TOL`).  Looser
+solved to round-off anyway (:func:`~rodbvp.continuation.step.correct`).  Looser
 than that would buy nothing there and costs near branch points: measured on the helix of
 alpha = 0.04 (problem (a)), correctors at 1e-4 converged off the helix next to its family III
 BP and the located BP moved by 3e-8.  The special points are located by correctors at the
@@ -43,7 +43,6 @@ import numpy as np
 from rodbvp.bvp.solve import Solution, solve
 from rodbvp.continuation.arclength import ArclengthProblem, point_vector
 from rodbvp.continuation.points import BranchScales
-from rodbvp.continuation.step import NEWTON_ROUNDOFF_TOL, polished
 
 #: Order of solve_bvp's collocation at the mesh nodes (and of its unknown parameters).
 COLLOCATION_ORDER = 4
@@ -76,7 +75,7 @@ def error_estimate(problem: ArclengthProblem, solution: Solution, scales: Branch
     mesh = coarse_mesh(solution.t)
     # the checks of the coarse corrector allow its larger residual (2^RESIDUAL_ORDER times)
     coarse = solve(problem, (mesh, solution(mesh), solution.p), tol=tol * 2 ** RESIDUAL_ORDER, fixed_mesh=True,
-                   newton_tol=NEWTON_ROUNDOFF_TOL)
+                   roundoff=True)
     if not coarse.converged:
         return np.inf
     fine_u, coarse_u = point_vector(solution.y, solution.p), point_vector(coarse.y, coarse.p)
@@ -105,9 +104,9 @@ def meet_accuracy(problem: ArclengthProblem, solution: Solution, tol: float, sca
         if error <= accuracy or tol <= TIGHTEST_TOL:
             break
         tighter = max(min(next_tolerance(tol, error, accuracy, tol), tol / ACCURACY_SAFETY), TIGHTEST_TOL)
-        refined = solve(problem, solution, tol=tighter, max_nodes=max_nodes)
+        refined = solve(problem, solution, tol=tighter, max_nodes=max_nodes, roundoff=True)
         if not refined.converged:
             break
-        solution, tol = polished(problem, refined, tighter), tighter
+        solution, tol = refined, tighter
         error = error_estimate(problem, solution, scales, tol)
     return solution, tol, error

@@ -31,7 +31,7 @@ from rodbvp.continuation.analysis import analyse
 from rodbvp.continuation.arclength import ArclengthProblem
 from rodbvp.continuation.points import BranchScales, Point
 from rodbvp.continuation.settings import ContinuationSettings
-from rodbvp.continuation.step import NEWTON_ROUNDOFF_TOL, correct
+from rodbvp.continuation.step import correct
 
 #: Brent's tolerance in the arclength delta, relative to the segment's length.  On a frozen
 #: mesh the test functions are smooth in delta, so the root is resolved to this: 1e-9 ds
@@ -100,8 +100,7 @@ class Segment:
         if delta not in self._cache:
             s = self.settings
             solution = correct(self.extended, self.origin, self.origin.tangent, delta, self.scales,
-                               self.tol, s.max_nodes, guess=self.predicted(delta),
-                               newton_tol=NEWTON_ROUNDOFF_TOL)
+                               self.tol, s.max_nodes, guess=self.predicted(delta))
             if not solution.converged:
                 raise RuntimeError(solution.failure)
             point = analyse(solution, self.scales, s.variational_steps, self.origin.tangent, events=s.event_measures,

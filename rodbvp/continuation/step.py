@@ -3,8 +3,12 @@ branch (Keller's method with the endpoint arclength condition of
 :mod:`rodbvp.continuation.arclength`).
 
 The predictor is the tangent step u + ds W^-1 t, its states y(t) + ds X(t) W^-1 t from the
-variational solution X recorded at the point.  The corrector is solve_bvp with the arclength
-condition (W t).(W (u - u_ref)) = ds.  A corrector that converges may still have left the
+variational solution X recorded at the point.  The corrector solves the collocation equations
+with the arclength condition (W t).(W (u - u_ref)) = ds to round-off (``solve(...,
+roundoff=True)``): solve_bvp stops Newton at residuals ~ tol, and near a branch point a
+corrector stopped at residual r lies ~ r / sigma off the branch along the bifurcation mode; at
+a transcritical point that moves the BP test at first order, enough to flip its sign at a point
+0.006 from the root (problem (c) at alpha = pi/64, where every singular value is small).  A corrector that converges may still have left the
 branch: near a branch point another branch passes close by, and a long step can land on it.
 :func:`step_offset` measures how far a corrected point lies from the tangent line it was
 predicted on, in the branch's scaled coordinates; on a smooth branch that offset is the
@@ -24,14 +28,6 @@ from rodbvp.continuation.points import BranchScales, Point
 #: A corrector may grow the mesh by at most this factor before the step is rejected: one
 #: that needs many more nodes than its predictor has gone astray (the step was too long).
 MESH_GROWTH_LIMIT = 2
-#: Newton's tolerance of the polishing pass (collocation residual and end conditions; 100 eps
-#: is the smallest solve_bvp accepts).  solve_bvp stops Newton at residuals ~ tol, and near a
-#: branch point a corrector stopped at residual r lies ~ r / sigma off the branch along the
-#: bifurcation mode: at a transcritical point that moves the BP test at first order, enough to
-#: flip its sign at a point 0.006 from the root (problem (c) at alpha = pi/64, where every
-#: singular value is small).  Each accepted corrector is therefore polished on its own mesh to
-#: round-off: one more Newton pass, quadratically convergent from there.
-NEWTON_ROUNDOFF_TOL = 100 * np.finfo(float).eps
 #: Growth of the collocation residual when the mesh is halved (third order), and the
 #: fraction of the tolerance the coarsened residual may reach.
 COARSENING_GAIN = 8.0
@@ -91,14 +87,14 @@ def predict(point: Point, direction: np.ndarray, ds: float, scales: BranchScales
 def correct(extended: BoundaryValueProblem, origin: Point, direction: np.ndarray, ds: float,
             scales: BranchScales, tol: float, max_nodes: int,
             guess: tuple[np.ndarray, np.ndarray, np.ndarray] | None = None,
-            newton_tol: float | None = None, previous: Point | None = None) -> Solution:
-    """The corrector from ``origin`` along the unit scaled ``direction`` at arclength ``ds``.
+            previous: Point | None = None) -> Solution:
+    """The corrector from ``origin`` along the unit scaled ``direction`` at arclength ``ds``,
+    solved to round-off.
 
     Without a ``guess`` the predictor of :func:`predict` (quadratic through ``previous`` when
     given) on the origin's mesh, coarsened where the residual leaves room, which may grow by
     MESH_GROWTH_LIMIT; with one (t, y, p) the collocation equations are solved on its mesh as
-    it is (the fixed-mesh correctors of special-point location), with Newton stopped at
-    ``newton_tol``.
+    it is (the fixed-mesh correctors of special-point location).
     """
     fixed = guess is not None
     if guess is None:
@@ -106,21 +102,9 @@ def correct(extended: BoundaryValueProblem, origin: Point, direction: np.ndarray
         guess = predict(origin, direction, ds, scales, mesh, previous)
     problem = ArclengthProblem(extended, origin.u, scales.weights * direction, ds)
     nodes = min(max_nodes, MESH_GROWTH_LIMIT * guess[0].size)
-    solution = solve(problem, guess, tol=tol, max_nodes=nodes, fixed_mesh=fixed, newton_tol=newton_tol)
-    if solution.converged and not fixed:
-        solution = polished(problem, solution, tol)
+    solution = solve(problem, guess, tol=tol, max_nodes=nodes, fixed_mesh=fixed, roundoff=True)
     solution.problem = extended
     return solution
-
-
-def polished(problem: ArclengthProblem, solution: Solution, tol: float) -> Solution:
-    """``solution`` solved again on its own mesh with Newton to round-off
-    (NEWTON_ROUNDOFF_TOL), keeping the corrector's iteration count; itself if that fails."""
-    result = solve(problem, solution, tol=tol, fixed_mesh=True, newton_tol=NEWTON_ROUNDOFF_TOL)
-    if not result.converged:
-        return solution
-    result.niter = solution.niter  # the step control reads the corrector's effort
-    return result
 
 
 def step_offset(origin: Point, new: Point, direction: np.ndarray, ds: float,
