@@ -88,3 +88,22 @@ def test_polish_of_a_converged_corrector_takes_one_factorisation(case):
     scale = 1 + np.abs(result.y)
     assert np.max(np.abs(again.y - result.y) / scale) < 1e-13
     assert np.max(np.abs(result.state.col_res)) < 1e-13 * (1 + np.abs(result.y).max())
+
+
+def test_refinement_meets_solve_bvps_criterion_and_the_elliptic_solution():
+    """From 11 nodes, solve(roundoff=True) refines as solve_bvp does until every interval's RMS
+    residual is within tol, and lands on the buckled elastica of the elliptic closed form
+    sqrt(P) L = 2 K(sin(theta0 / 2))."""
+    load = elastica_load(1.5)
+    problem, (t, y, p) = elastica_pinned(load, amplitude=1.35)
+    coarse = np.linspace(t[0], t[-1], 11)
+    guess = (coarse, np.array([np.interp(coarse, t, row) for row in y]), p)
+    tol = 1e-8
+    direct = solve(problem, guess, tol=tol, roundoff=True)
+    assert direct.converged, direct.failure
+    assert "round-off" in direct.message  # solved by Newton on the refined meshes, not solve_bvp
+    assert direct.t.size > coarse.size and np.max(direct.interval_residuals) <= tol
+    theta0 = abs(direct(np.array([-0.5]))[problem.equations.layout.row("psi"), 0])
+    assert elastica_load(theta0) == pytest.approx(load, rel=1e-7)
+    reference = solve(problem, guess, tol=tol)  # solve_bvp's own loop
+    assert direct.t.size == pytest.approx(reference.t.size, rel=0.2)

@@ -32,6 +32,11 @@ CHECK_FACTOR = 1e3
 #: end without meeting the end-condition tolerance.
 MAX_NODES_STATUS = 1
 BC_TOL_STATUS = 3
+#: J = F.S / |F| carries the round-off of F (eps times the scale of the terms F is a sum of)
+#: amplified by |S| / |F|: it is reported where that leaves at least half the digits,
+#: |F| > sqrt(eps) x that scale, and is NaN below (on a straight twisted rod under no force,
+#: F = 1e-31..1e-15 and F.S / |F| came out anywhere between 0 and +-the twist).
+FORCE_ROUNDOFF = float(np.sqrt(np.finfo(float).eps))
 #: solve_bvp's Newton tolerance where round-off is asked for and Newton on the mesh did not get
 #: there (100 eps is the smallest solve_bvp accepts).
 SOLVE_BVP_ROUNDOFF_TOL = 100 * np.finfo(float).eps
@@ -112,7 +117,7 @@ class Solution:
 
     @property
     def axial_torque(self) -> float:
-        """J = F.S / |F| (conserved); NaN where the force vanishes (J is undefined)."""
+        """J = F.S / |F| (conserved); NaN where the force vanishes to round-off (J is undefined)."""
         return self.loads()["j"]
 
     @property
@@ -126,13 +131,19 @@ class Solution:
         return self.loads()["energy"]
 
     def loads(self) -> dict[str, float]:
-        """f = |F|, j = J (NaN where F = 0), nu, energy, s3 (at the first end) and L: the
+        """f = |F|, j = J (NaN where F = 0 to round-off, FORCE_ROUNDOFF), nu, energy, s3 (at the first end) and L: the
         columns of a branch table, computed once from :meth:`check_grid_observables`."""
         if self._loads is None:
             t = np.linspace(T_START, T_END, CHECK_POINTS)
             obs = self.check_grid_observables()
-            with np.errstate(divide="ignore", invalid="ignore"):
-                j = float((obs["F_dot_S"] / np.sqrt(obs["F_squared"])).mean())
+            force = np.sqrt(obs["F_squared"])
+            # the terms F is a sum of (eq:vecF: S', kappa_3 S, kappa S_3, kappa.S - F - nu)
+            scale = (obs["S1"] ** 2 + obs["S2"] ** 2 + obs["S3"] ** 2 + abs(self.nu)
+                     + np.abs(obs["kappa_dot_S"]) + np.abs(obs["energy_density"])).max()
+            if force.mean() > FORCE_ROUNDOFF * scale:
+                j = float((obs["F_dot_S"] / force).mean())
+            else:
+                j = float("nan")  # F = 0 to round-off: its direction, and J with it, is noise
             self._loads = {"f": float(np.sqrt(obs["F_squared"]).mean()), "j": j, "nu": self.nu,
                            "energy": float(simpson(obs["energy_density"], x=t) * self.length),
                            "s3": float(obs["S3"][0]), "L": self.length}

@@ -42,7 +42,7 @@ _COLUMNS = [
     Column("s3", "s_3", "1/length", "axial intrinsic torque S_3/k at the first end, s3 = chi3 (kappa3 - c3)",
            "axial torque"),
     Column("f", "f", "1/length^2", "force magnitude |F|/k (conserved along the rod)", "force"),
-    Column("j", "j", "1/length", "axial torque J = F.S/|F| (conserved; empty where F = 0)", "axial torque"),
+    Column("j", "j", "1/length", "axial torque J = F.S/|F| (conserved; empty where F = 0 to round-off)", "axial torque"),
     Column("nu", r"\nu", "1/length^2", "intrinsic tension nu = mu/k (Lagrange multiplier of the length)",
            "intrinsic tension"),
     Column("energy", "h", "1/length", "elastic energy of the rod / k", "energy"),
