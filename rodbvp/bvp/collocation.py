@@ -51,8 +51,7 @@ CHORD_RATE = 0.5
 NEWTON_MAX_ITERATIONS = 8
 #: The unit round-off, the relative error of one rounding.
 ROUNDOFF = float(np.finfo(float).eps)
-#: Seed of the random signs of the round-off residual (:func:`_roundoff_correction`): a fixed
-#: seed keeps every solve reproducible.
+#: Seed of the pseudo-random signs of the round-off residual (:func:`_roundoff_residual`).
 NOISE_SEED = 0
 #: solve_bvp adds two nodes, not one, to an interval whose RMS residual is this many times tol.
 REFINE_TWICE = 100.0
@@ -225,14 +224,32 @@ def _relative_size(step: np.ndarray, y: np.ndarray, p: np.ndarray) -> float:
     return float(np.max(np.abs(step) / (1.0 + np.abs(values)))) if step.size else 0.0
 
 
+@njit(cache=True)
+def _roundoff_residual(data, indices, indptr, x, seed):
+    """eps (|J| |x|)_i with a pseudo-random sign per row: the residual that round-off alone
+    leaves, at the componentwise scale of its terms.  The signs come from the linear
+    congruential generator x -> (1664525 x + 1013904223) mod 2^32 (Numerical Recipes' constants)
+    started at ``seed``, so that every solve is reproducible."""
+    out = np.zeros(indptr.size - 1)
+    for col in range(indptr.size - 1):
+        size = abs(x[col])
+        for pos in range(indptr[col], indptr[col + 1]):
+            out[indices[pos]] += abs(data[pos]) * size
+    state = np.uint64(seed)
+    for row in range(out.size):
+        state = (np.uint64(1664525) * state + np.uint64(1013904223)) % np.uint64(2 ** 32)
+        sign = 1.0 if state >= np.uint64(2 ** 31) else -1.0
+        out[row] *= sign * ROUNDOFF
+    return out
+
+
 def _roundoff_correction(lu, jac: csc_matrix, y: np.ndarray, p: np.ndarray) -> float:
     """The relative size of the Newton correction that round-off in the residual alone causes:
     J^-1 applied to eps |J| |x| (the componentwise scale of the residual's terms, as in Oettli
-    and Prager's backward error) with signs drawn at random from a fixed seed, NOISE_SEED."""
+    and Prager's backward error) with pseudo-random signs (:func:`_roundoff_residual`)."""
     x = np.concatenate([y.ravel(order="F"), p])
-    scale = ROUNDOFF * (abs(jac) @ np.abs(x))
-    signs = np.where(np.random.default_rng(NOISE_SEED).random(x.size) < 0.5, -1.0, 1.0)
-    return _relative_size(lu.solve(scale * signs), y, p)
+    noise = _roundoff_residual(jac.data, jac.indices, jac.indptr, x, NOISE_SEED)
+    return _relative_size(lu.solve(noise), y, p)
 
 
 def newton_on_mesh(problem: BoundaryValueProblem, t: np.ndarray, y: np.ndarray, p: np.ndarray,
