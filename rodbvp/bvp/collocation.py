@@ -34,6 +34,7 @@ reference's p. 306) is assembled in compiled code straight into compressed colum
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import cached_property
 
 import numpy as np
 from numba import njit
@@ -207,16 +208,22 @@ class CollocationSystem:
 class MeshNewtonResult:
     """The outcome of :func:`newton_on_mesh`: the last iterate, its residuals, and the effort."""
 
+    system: CollocationSystem
     y: np.ndarray
     p: np.ndarray
     state: CollocationState
-    rms_residuals: np.ndarray
     iterations: int
     factorizations: int
     last_correction: float
     singular: bool
     #: whether Newton ended at the round-off floor (else it ran out of iterations or diverged)
     at_roundoff: bool
+
+    @cached_property
+    def rms_residuals(self) -> np.ndarray:
+        """solve_bvp's RMS relative residual on each interval (:meth:`CollocationSystem.rms_residuals`;
+        computed when first asked for)."""
+        return self.system.rms_residuals(self.y, self.p, self.state)
 
 
 def _relative_size(step: np.ndarray, y: np.ndarray, p: np.ndarray) -> float:
@@ -268,7 +275,11 @@ def newton_on_mesh(problem: BoundaryValueProblem, t: np.ndarray, y: np.ndarray, 
         if lu is None:
             jac = system.jacobian(y, p, state)
             try:
-                lu = splu(jac)
+                # node-by-node order is already the band of the block-bidiagonal system (its
+                # border, the end conditions and the parameters, fills only the last rows and
+                # columns): COLAMD's reordering costs more than it saves (601-node Greenhill rod:
+                # 8.8 ms and 172k nonzeros in L + U against 11.9 ms and 207k)
+                lu = splu(jac, permc_spec="NATURAL")
             except RuntimeError:  # exactly singular
                 singular = True
                 break
@@ -295,7 +306,7 @@ def newton_on_mesh(problem: BoundaryValueProblem, t: np.ndarray, y: np.ndarray, 
             break
         if slow:
             lu = None
-    return MeshNewtonResult(y, p, state, system.rms_residuals(y, p, state), iterations, factorizations,
+    return MeshNewtonResult(system, y, p, state, iterations, factorizations,
                             previous, singular, not singular and previous <= floor)
 
 

@@ -40,6 +40,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from rodbvp.bvp.collocation import newton_on_mesh
 from rodbvp.bvp.solve import Solution, solve
 from rodbvp.continuation.arclength import ArclengthProblem, point_vector
 from rodbvp.continuation.points import BranchScales
@@ -68,15 +69,15 @@ def coarse_mesh(t: np.ndarray) -> np.ndarray:
     return coarse if coarse[-1] == t[-1] else np.append(coarse, t[-1])
 
 
-def error_estimate(problem: ArclengthProblem, solution: Solution, scales: BranchScales, tol: float) -> float:
-    """The estimated relative error of ``solution`` (a corrector of ``problem`` at ``tol``) in
+def error_estimate(problem: ArclengthProblem, solution: Solution, scales: BranchScales) -> float:
+    """The estimated relative error of ``solution`` (a corrector of ``problem``) in
     u = (y(-L/2), p): its difference from the corrector on the coarse mesh over
-    2^ESTIMATE_ORDER - 1 (inf when the coarse corrector fails)."""
+    2^ESTIMATE_ORDER - 1 (inf when Newton on the coarse mesh does not converge)."""
     mesh = coarse_mesh(solution.t)
-    # the checks of the coarse corrector allow its larger residual (2^RESIDUAL_ORDER times)
-    coarse = solve(problem, (mesh, solution(mesh), solution.p), tol=tol * 2 ** RESIDUAL_ORDER, fixed_mesh=True,
-                   roundoff=True)
-    if not coarse.converged:
+    # the coarse collocation solution itself, to round-off: whether that mesh is fine enough
+    # for tol is not the question (a mesh too coarse gives a large estimate, as it should)
+    coarse = newton_on_mesh(problem, mesh, solution(mesh), solution.p)
+    if coarse.singular or not coarse.at_roundoff:
         return np.inf
     fine_u, coarse_u = point_vector(solution.y, solution.p), point_vector(coarse.y, coarse.p)
     size = np.maximum(np.abs(fine_u), 1.0 / scales.weights)
@@ -99,7 +100,7 @@ def meet_accuracy(problem: ArclengthProblem, solution: Solution, tol: float, sca
     """(the solution, the tolerance it was corrected at, its estimated error): ``solution``
     (a corrector of ``problem`` at ``tol``) itself when its error is within ``accuracy``, else
     corrected again from it at tighter tolerances (ACCURACY_RETRIES at most, adaptive mesh)."""
-    error = error_estimate(problem, solution, scales, tol)
+    error = error_estimate(problem, solution, scales)
     for _ in range(ACCURACY_RETRIES):
         if error <= accuracy or tol <= TIGHTEST_TOL:
             break
@@ -108,5 +109,5 @@ def meet_accuracy(problem: ArclengthProblem, solution: Solution, tol: float, sca
         if not refined.converged:
             break
         solution, tol = refined, tighter
-        error = error_estimate(problem, solution, scales, tol)
+        error = error_estimate(problem, solution, scales)
     return solution, tol, error
