@@ -30,11 +30,30 @@ from rodbvp.bvp.solve import Solution
 DEFAULT_STEPS = 4000
 
 
+@njit(cache=True, error_model="numpy", inline="always")
+def _stage(A, B, idx, X, scale, K, out):
+    """out = A[:, :, idx] (X + scale K) + [0 | B[:, :, idx]] (one Runge-Kutta stage; K may be
+    ``out`` only when scale is 0)."""
+    n, cols = X.shape
+    for i in range(n):
+        for j in range(cols):
+            out[i, j] = 0.0
+        for j in range(n, cols):
+            out[i, j] = B[i, j - n, idx]
+    for l in range(n):
+        for i in range(n):
+            a = A[i, l, idx]
+            if a != 0.0:
+                for j in range(cols):
+                    out[i, j] += a * (X[l, j] + scale * K[l, j])
+
+
 @njit(cache=True, error_model="numpy")
 def _rk4_linear(A, B, h, record):
     """Integrate X' = A X + B on a uniform grid; A (n, n, 2N+1), B (n, k, 2N+1) sampled at
     nodes and midpoints, X(0) = [I | 0].  Returns X(end) (n, n + k) and, with ``record``,
-    X at every node (N+1, n, n + k) (else an empty array)."""
+    X at every node (N+1, n, n + k) (else an empty array).  The stages are written out
+    (no temporaries, and the zeros of A -- the frame and position rows are sparse -- skipped)."""
     n = A.shape[0]
     k = B.shape[1]
     steps = (A.shape[2] - 1) // 2
@@ -42,21 +61,17 @@ def _rk4_linear(A, B, h, record):
     X = np.zeros((n, n + k))
     for i in range(n):
         X[i, i] = 1.0
-    Bx = np.zeros((n, n + k))
+    k1, k2, k3, k4 = np.empty((n, n + k)), np.empty((n, n + k)), np.empty((n, n + k)), np.empty((n, n + k))
     for step in range(steps):
-        a0 = np.ascontiguousarray(A[:, :, 2 * step])
-        am = np.ascontiguousarray(A[:, :, 2 * step + 1])
-        a1 = np.ascontiguousarray(A[:, :, 2 * step + 2])
-        Bx[:, n:] = B[:, :, 2 * step]
-        k1 = a0 @ X + Bx
-        Bx[:, n:] = B[:, :, 2 * step + 1]
-        k2 = am @ (X + 0.5 * h * k1) + Bx
-        k3 = am @ (X + 0.5 * h * k2) + Bx
-        Bx[:, n:] = B[:, :, 2 * step + 2]
-        k4 = a1 @ (X + h * k3) + Bx
         if record:
             history[step] = X
-        X = X + (h / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4)
+        _stage(A, B, 2 * step, X, 0.0, X, k1)
+        _stage(A, B, 2 * step + 1, X, 0.5 * h, k1, k2)
+        _stage(A, B, 2 * step + 1, X, 0.5 * h, k2, k3)
+        _stage(A, B, 2 * step + 2, X, h, k3, k4)
+        for i in range(n):
+            for j in range(n + k):
+                X[i, j] += (h / 6.0) * (k1[i, j] + 2.0 * k2[i, j] + 2.0 * k3[i, j] + k4[i, j])
     if record:
         history[steps] = X
     return X, history
