@@ -14,10 +14,13 @@ of its error**, and the tolerance of the next corrector is chosen from it:
   always in that range: on the buckled elastica (exact: elliptic integrals) the estimate with
   2^4 - 1 came out up to 2.2 times below the distance of the points from the exact branch.  The
   error of the point is therefore taken as the difference of the two over 2^ESTIMATE_ORDER - 1
-  with ESTIMATE_ORDER = RESIDUAL_ORDER, the safe side of that range.  What is compared is u = (y(-L/2), p): the loads at the first end (its internal
-  force and moment, through the curvatures) and every unknown parameter, the continuation
+  with ESTIMATE_ORDER = RESIDUAL_ORDER, the safe side of that range.  What is compared is u = (y(-L/2), p) and y(L/2): the loads at both ends (the internal
+  force and moment, through the curvatures), the states at the second end (its position and
+  rotation, which the branch tables report) and every unknown parameter, the continuation
   parameter among them, each relative to its size (at least the branch's scale of it,
-  :class:`~rodbvp.continuation.points.BranchScales`);
+  :class:`~rodbvp.continuation.points.BranchScales`).  With u alone, the end height of the
+  buckled Greenhill rod came out 1.1e-8 from AUTO-07p's at an accuracy of 1e-8
+  (benchmarks/bench_auto.py);
 * **the tolerance**: the residual is O(h^3) where the error is O(h^4), so the error goes as
   tol^(4/3), and the next tolerance is tol (target / error)^(3/4) with the target a
   ACCURACY_SAFETY-th of ``accuracy``, moved by at most TOL_CHANGE per point and kept between
@@ -71,7 +74,7 @@ def coarse_mesh(t: np.ndarray) -> np.ndarray:
 
 def error_estimate(problem: ArclengthProblem, solution: Solution, scales: BranchScales) -> float:
     """The estimated relative error of ``solution`` (a corrector of ``problem``) in
-    u = (y(-L/2), p): its difference from the corrector on the coarse mesh over
+    (y(-L/2), p) and y(L/2): its difference from the corrector on the coarse mesh over
     2^ESTIMATE_ORDER - 1 (inf when Newton on the coarse mesh does not converge)."""
     mesh = coarse_mesh(solution.t)
     # the coarse collocation solution itself, to round-off: whether that mesh is fine enough
@@ -79,9 +82,11 @@ def error_estimate(problem: ArclengthProblem, solution: Solution, scales: Branch
     coarse = newton_on_mesh(problem, mesh, solution(mesh), solution.p)
     if coarse.singular or not coarse.at_roundoff:
         return np.inf
-    fine_u, coarse_u = point_vector(solution.y, solution.p), point_vector(coarse.y, coarse.p)
-    size = np.maximum(np.abs(fine_u), 1.0 / scales.weights)
-    return float(np.max(np.abs(fine_u - coarse_u) / size) / (2 ** ESTIMATE_ORDER - 1))
+    n = solution.y.shape[0]
+    fine = np.concatenate([point_vector(solution.y, solution.p), solution.y[:, -1]])
+    approximate = np.concatenate([point_vector(coarse.y, coarse.p), coarse.y[:, -1]])
+    size = np.maximum(np.abs(fine), 1.0 / np.concatenate([scales.weights, scales.weights[:n]]))
+    return float(np.max(np.abs(fine - approximate) / size) / (2 ** ESTIMATE_ORDER - 1))
 
 
 def next_tolerance(tol: float, error: float, accuracy: float, loosest: float) -> float:
