@@ -1,0 +1,68 @@
+"""Solving to round-off on a fixed mesh: rodbvp's collocation Newton against solve_bvp, in
+one process, on the same equations and the same meshes.
+
+For each case a converged solution (solve_bvp at tol) is brought to round-off on its own
+mesh, as the continuation does with every corrector: by solve_bvp asked for its smallest
+tolerance (100 eps, ``max_nodes`` = the mesh) and by :func:`rodbvp.bvp.collocation.newton_on_mesh`.
+Prints the times (median of REPEAT), the ratio, the factorisations Newton needed and how far
+apart the two results are.
+
+    python benchmarks/bench_newton.py
+"""
+
+from __future__ import annotations
+
+import statistics
+import time
+
+import numpy as np
+from scipy.integrate import solve_bvp
+
+from rodbvp.bvp.collocation import newton_on_mesh
+from rodbvp.bvp.solve import SOLVE_BVP_ROUNDOFF_TOL, solve
+from rodbvp.exact.helix import Helix
+from rodbvp.problems.helix_problems import clamped_helix
+from rodbvp.problems.straight_rod import elastica_load, elastica_pinned, greenhill
+
+REPEAT = 7
+TOL = 1e-8
+
+
+def cases():
+    problem, guess = elastica_pinned(elastica_load(2.5), amplitude=2.2)
+    yield "buckled elastica", problem, guess
+    problem, (t, y, p) = greenhill("clamped", twist=9.5)
+    yield "buckled Greenhill rod (13 states)", problem, (t, y + 0.3 * np.cos(np.pi * t), p)
+    yield "clamped helix", *clamped_helix(Helix(alpha=0.6, radius=1.3, chi3=2 / 3, s3=1.2))
+
+
+def timed(function) -> tuple[float, object]:
+    times, result = [], None
+    for _ in range(REPEAT):
+        start = time.perf_counter()
+        result = function()
+        times.append(time.perf_counter() - start)
+    return statistics.median(times), result
+
+
+def main() -> None:
+    print(f"round-off on a fixed mesh from a solution at tol = {TOL:g}; median of {REPEAT}")
+    for name, problem, guess in cases():
+        solution = solve(problem, guess, tol=TOL)
+        t, y, p = solution.t, solution.y, solution.p
+
+        def scipy_polish():
+            return solve_bvp(problem.fun, problem.bc, t, y, p, fun_jac=problem.fun_jac, bc_jac=problem.bc_jac,
+                             tol=SOLVE_BVP_ROUNDOFF_TOL, bc_tol=SOLVE_BVP_ROUNDOFF_TOL, max_nodes=t.size)
+
+        newton_on_mesh(problem, t, y, p)  # compile
+        scipy_time, reference = timed(scipy_polish)
+        newton_time, result = timed(lambda: newton_on_mesh(problem, t, y, p))
+        apart = np.max(np.abs(result.y - reference.y) / (1 + np.abs(reference.y)))
+        print(f"  {name}: {t.size} nodes, solve_bvp {scipy_time * 1e3:.1f} ms ({reference.niter} pass), "
+              f"Newton {newton_time * 1e3:.1f} ms ({result.factorizations} factorisation(s), "
+              f"{result.iterations} iterations): ratio {scipy_time / newton_time:.1f}; results {apart:.1e} apart")
+
+
+if __name__ == "__main__":
+    main()
