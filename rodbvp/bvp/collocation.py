@@ -20,7 +20,7 @@ step that cannot decrease a residual at round-off.  Here:
   most CHORD_RATE times the previous one; it is refactorised where the contraction is slower,
   and where a correction would not be smaller than the last (a stale Jacobian);
 * Newton ends at the round-off floor: when a correction no longer decreases and the last one
-  was no larger than the correction that round-off in the residual alone causes
+  was within FLOOR_MARGIN of the correction that round-off in the residual alone causes
   (:func:`_roundoff_correction`, one more back substitution per factorisation).  Below that
   level a slow contraction is noise, not a stale Jacobian, and costs no factorisation.
   Corrections are measured as max |dy| / (1 + |y|) over the states and the unknown
@@ -52,6 +52,12 @@ CHORD_RATE = 0.5
 NEWTON_MAX_ITERATIONS = 8
 #: The unit round-off, the relative error of one rounding.
 ROUNDOFF = float(np.finfo(float).eps)
+#: Corrections within this factor of the round-off correction (:func:`_roundoff_correction`)
+#: count as round-off.  That estimate came out up to 17 times below the corrections at which
+#: Newton stagnated with a fresh Jacobian (the helix of problem (a) at alpha = 0.04, 21-39
+#: nodes: 9.5e-14 and 1.1e-13 against 9.2e-14 and 6.7e-15), while the stagnations of Newton
+#: outside its basin came at corrections of 1e-4 and more, 1e9 times the estimate.
+FLOOR_MARGIN = 100.0
 #: Seed of the pseudo-random signs of the round-off residual (:func:`_roundoff_residual`).
 NOISE_SEED = 0
 #: solve_bvp adds two nodes, not one, to an interval whose RMS residual is this many times tol.
@@ -293,7 +299,7 @@ def newton_on_mesh(problem: BoundaryValueProblem, t: np.ndarray, y: np.ndarray, 
             singular = True
             break
         if size >= previous:  # no contraction: the floor, a stale Jacobian, or divergence
-            if fresh or previous <= floor:
+            if fresh or previous <= FLOOR_MARGIN * floor:
                 break
             lu = None
             continue
@@ -307,7 +313,7 @@ def newton_on_mesh(problem: BoundaryValueProblem, t: np.ndarray, y: np.ndarray, 
         if slow:
             lu = None
     return MeshNewtonResult(system, y, p, state, iterations, factorizations,
-                            previous, singular, not singular and previous <= floor)
+                            previous, singular, not singular and previous <= FLOOR_MARGIN * floor)
 
 
 def refined_mesh(t: np.ndarray, rms_residuals: np.ndarray, tol: float) -> np.ndarray:

@@ -72,16 +72,20 @@ def coarse_mesh(t: np.ndarray) -> np.ndarray:
     return coarse if coarse[-1] == t[-1] else np.append(coarse, t[-1])
 
 
-def error_estimate(problem: ArclengthProblem, solution: Solution, scales: BranchScales) -> float:
-    """The estimated relative error of ``solution`` (a corrector of ``problem``) in
+def error_estimate(problem: ArclengthProblem, solution: Solution, scales: BranchScales, tol: float) -> float:
+    """The estimated relative error of ``solution`` (a corrector of ``problem`` at ``tol``) in
     (y(-L/2), p) and y(L/2): its difference from the corrector on the coarse mesh over
-    2^ESTIMATE_ORDER - 1 (inf when Newton on the coarse mesh does not converge)."""
+    2^ESTIMATE_ORDER - 1 (inf when neither Newton nor solve_bvp converges on the coarse mesh)."""
     mesh = coarse_mesh(solution.t)
     # the coarse collocation solution itself, to round-off: whether that mesh is fine enough
     # for tol is not the question (a mesh too coarse gives a large estimate, as it should)
     coarse = newton_on_mesh(problem, mesh, solution(mesh), solution.p)
     if coarse.singular or not coarse.at_roundoff:
-        return np.inf
+        # solve_bvp's damped Newton, with the checks (a failure there is no estimate)
+        coarse = solve(problem, (mesh, solution(mesh), solution.p), tol=tol * 2 ** RESIDUAL_ORDER,
+                       fixed_mesh=True, roundoff=True)
+        if not coarse.converged:
+            return np.inf
     n = solution.y.shape[0]
     fine = np.concatenate([point_vector(solution.y, solution.p), solution.y[:, -1]])
     approximate = np.concatenate([point_vector(coarse.y, coarse.p), coarse.y[:, -1]])
@@ -105,7 +109,7 @@ def meet_accuracy(problem: ArclengthProblem, solution: Solution, tol: float, sca
     """(the solution, the tolerance it was corrected at, its estimated error): ``solution``
     (a corrector of ``problem`` at ``tol``) itself when its error is within ``accuracy``, else
     corrected again from it at tighter tolerances (ACCURACY_RETRIES at most, adaptive mesh)."""
-    error = error_estimate(problem, solution, scales)
+    error = error_estimate(problem, solution, scales, tol)
     for _ in range(ACCURACY_RETRIES):
         if error <= accuracy or tol <= TIGHTEST_TOL:
             break
@@ -114,5 +118,5 @@ def meet_accuracy(problem: ArclengthProblem, solution: Solution, tol: float, sca
         if not refined.converged:
             break
         solution, tol = refined, tighter
-        error = error_estimate(problem, solution, scales)
+        error = error_estimate(problem, solution, scales, tol)
     return solution, tol, error

@@ -95,7 +95,7 @@ def _core_point(core, nu, exps, coefs, ccoef, quad, want_jac, work, f, J, pcoefs
      Sp, Gp, dGp, Ep) = work
     k1, k2, k3 = core[0], core[1], core[2]
     P1, P2 = core[3], core[4]
-    if quad[0] != 0.0:
+    if exps is None or quad[0] != 0.0:  # exps is None: a quadratic energy, the else pruned
         energy = _quadratic_energy(k1, k2, k3, quad, S, G, dG, want_jac)
     else:
         energy = evaluate_energy_into(k1, k2, k3, exps, coefs, ccoef, S, G, dG, want_jac, powers, order)
@@ -134,7 +134,7 @@ def _core_point(core, nu, exps, coefs, ccoef, quad, want_jac, work, f, J, pcoefs
         else:
             # a linear energy parameter: dS = grad T_p, dG = Hessian of T_p, d(energy) = T_p
             row = x - N_INPUT
-            if pquad[row, 0] != 0.0:
+            if exps is None or pquad[row, 0] != 0.0:
                 Ep[0] = _quadratic_energy(k1, k2, k3, pquad[row], Sp, Gp, dGp, False)
             else:
                 Ep[0] = evaluate_energy_into(k1, k2, k3, exps, pcoefs[row], 0.0, Sp, Gp, dGp, False,
@@ -416,7 +416,7 @@ def observables(y, nu, codes, exps, coefs, ccoef, quad):
     core = np.empty(N_CORE)
     f = np.empty(N_CORE)
     J = np.zeros((N_CORE, N_INPUT))
-    pcoefs, pquad = no_linear_parameters(exps.shape[0])
+    pcoefs, pquad = no_linear_parameters(coefs.shape[0])
     for col in range(m):
         _gather_core(y, col, codes, core)
         energy = _core_point(core, nu, exps, coefs, ccoef, quad, False, work, f, J, pcoefs, pquad)[0]
@@ -445,7 +445,7 @@ def equilibrium_residuals(y, dyds, nu, frame_rate, codes, exps, coefs, ccoef, qu
     dcore = np.empty(N_CORE)
     f = np.empty(N_CORE)
     J = np.zeros((N_CORE, N_INPUT))
-    pcoefs, pquad = no_linear_parameters(exps.shape[0])
+    pcoefs, pquad = no_linear_parameters(coefs.shape[0])
     for col in range(m):
         _gather_core(y, col, codes, core)
         _gather_core(dyds, col, codes, dcore)

@@ -33,10 +33,16 @@ EnergyValues = Mapping[str, float] | Sequence[float] | np.ndarray | None
 class KernelArgs(NamedTuple):
     """What every compiled kernel takes after the states: the layout's row codes and the
     energy's polynomial data (:meth:`rodbvp.energy.models.EnergyModel.kernel_data`) at given
-    energy-parameter values."""
+    energy-parameter values.
+
+    ``exponents`` is None for a quadratic energy (:attr:`EnergyModel.is_quadratic`): the kernels
+    are then compiled for that type, and Numba prunes their ``exps is None`` branches, so the
+    general-polynomial path is not in the loop over the mesh at all.  Its mere presence there
+    (never taken) made the quadratic right-hand side 9x slower per point (183 against 20 ns).
+    """
 
     codes: np.ndarray
-    exponents: np.ndarray
+    exponents: np.ndarray | None
     coefficients: np.ndarray
     curvature_coef: float
     quadratic: np.ndarray
@@ -68,7 +74,7 @@ class RodEquations:
                 "section, so its equations are not equivariant and the twist-free frame does "
                 "not decouple the twist: use twist_free=False (the material frame)"
             )
-        object.__setattr__(self, "kernel_args", KernelArgs(self.layout.codes, *self.energy.kernel_data()))
+        object.__setattr__(self, "kernel_args", self._kernel_args(self.energy.kernel_data()))
         object.__setattr__(self, "_linear", self.energy.linear_data())
         object.__setattr__(self, "_no_columns", (self._linear[0][:0].copy(), self._linear[1][:0].copy()))
 
@@ -121,7 +127,12 @@ class RodEquations:
         values = self.energy_values(energy)
         if np.array_equal(values, self.energy.linear_values):
             return self.kernel_args
-        return KernelArgs(self.layout.codes, *self.energy.kernel_data(values))
+        return self._kernel_args(self.energy.kernel_data(values))
+
+    def _kernel_args(self, data: tuple) -> KernelArgs:
+        exponents, coefficients, curvature_coef, quadratic = data
+        return KernelArgs(self.layout.codes, None if self.energy.is_quadratic else exponents, coefficients,
+                          curvature_coef, quadratic)
 
     def linear_columns(self, names: Sequence[str] | None = None) -> tuple[np.ndarray, np.ndarray]:
         """Term sets (coefficients (k, n), quadratic data (k, 14)) of the energy parameters
