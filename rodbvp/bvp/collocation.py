@@ -92,23 +92,31 @@ def _jacobian_csc(h, df_dy, df_dy_mid, df_dp, df_dp_mid, dbc_dya, dbc_dyb, dbc_d
     D0 = np.empty((m - 1, n, n))
     D1 = np.empty((m - 1, n, n))
     P = np.empty((m - 1, n, k))
+    # the node and midpoint Jacobians of one interval, contiguous (the inputs are strided by m)
+    A0, A1, M = np.empty((n, n)), np.empty((n, n)), np.empty((n, n))
     for i in range(m - 1):
         hi = h[i]
         for r in range(n):
             for c in range(n):
-                left = 0.0
-                right = 0.0
-                for s in range(n):
-                    left += df_dy_mid[r, s, i] * df_dy[s, c, i]
-                    right += df_dy_mid[r, s, i] * df_dy[s, c, i + 1]
-                D0[i, r, c] = -hi / 6.0 * (df_dy[r, c, i] + 2.0 * df_dy_mid[r, c, i]) - hi * hi / 12.0 * left
-                D1[i, r, c] = -hi / 6.0 * (df_dy[r, c, i + 1] + 2.0 * df_dy_mid[r, c, i]) + hi * hi / 12.0 * right
+                A0[r, c] = df_dy[r, c, i]
+                A1[r, c] = df_dy[r, c, i + 1]
+                M[r, c] = df_dy_mid[r, c, i]
+        for r in range(n):
+            for c in range(n):
+                D0[i, r, c] = -hi / 6.0 * (A0[r, c] + 2.0 * M[r, c])
+                D1[i, r, c] = -hi / 6.0 * (A1[r, c] + 2.0 * M[r, c])
+            for s in range(n):  # + h^2/12 M A, over the nonzeros of M (the frame rows are sparse)
+                weight = hi * hi / 12.0 * M[r, s]
+                if weight != 0.0:
+                    for c in range(n):
+                        D0[i, r, c] -= weight * A0[s, c]
+                        D1[i, r, c] += weight * A1[s, c]
             D0[i, r, r] -= 1.0
             D1[i, r, r] += 1.0
             for c in range(k):
                 coupled = 0.0
                 for s in range(n):
-                    coupled += df_dy_mid[r, s, i] * (df_dp[s, c, i] - df_dp[s, c, i + 1])
+                    coupled += M[r, s] * (df_dp[s, c, i] - df_dp[s, c, i + 1])
                 P[i, r, c] = -hi / 6.0 * (df_dp[r, c, i] + df_dp[r, c, i + 1]
                                           + 4.0 * (df_dp_mid[r, c, i] + 0.125 * hi * coupled))
     pos = 0
