@@ -24,12 +24,12 @@ constants and solution through a pipe, parsing the output) is given beside it.  
 time is the wall time of its calls (start point and run, or the switch at the BP), after a
 short warm-up that loads the compiled kernels.
 
-Accuracy: rodbvp runs under its accuracy policy with the target ACCURACY = 1e-8, the
-1e-8 that the targets below ask of both codes (ContinuationSettings' defaults: each point's
-relative error in the loads and parameters is estimated by Richardson, and the corrector
+Accuracy: rodbvp runs under its accuracy policy with the target ACCURACY = 1e-8, the 1e-8 that
+the targets below ask of both codes (ContinuationSettings' defaults: each point's relative
+error in the loads, end states and parameters is estimated by Richardson, and the corrector
 tolerance is chosen from it, starting from the loosest, tol = 1e-6).  AUTO runs at NTST 40,
 NCOL 4 with EPSL = EPSU = EPSS = 1e-10 (its constants files).  The BP errors and the
-stored-point agreement show what each code reaches.  ``--tol`` runs rodbvp at one fixed
+stored-point agreement show what each code reaches. ``--tol`` runs rodbvp at one fixed
 corrector tolerance instead, with no error estimate, for comparison.
 
 Agreement: the BPs are compared with their exact values.  The shared observable is the end
@@ -93,8 +93,8 @@ CHI3 = 1.0
 GREENHILL_ISOTROPIC = 2 * 4.493409457909064
 TWIST_END = 3.778
 ELASTICA_END = 70.0
-#: rodbvp's target relative error of the loads and parameters of every point (its accuracy
-#: policy, ContinuationSettings' default), the 1e-8 of issue 12's targets; AUTO's tolerances
+#: rodbvp's target relative error of the loads, the end states and the parameters of every
+#: point (its accuracy policy, ContinuationSettings' default), the 1e-8 of issue 12's targets; AUTO's tolerances
 #: are in its constants files: EPSL = EPSU = 1e-10, EPSS = 1e-10.
 ACCURACY = 1e-8
 #: Issue 12's speed target: rodbvp's time on each branch at most this many times AUTO's.
@@ -465,8 +465,9 @@ def main(argv: list[str] | None = None) -> int:
     print(f"AUTO-07p at {root}: NTST 40, NCOL 4, EPSL = EPSU = EPSS = 1e-10, analytic Jacobians (JAC = 1)")
     if args.tol is None:
         loosest = ContinuationSettings().tol
-        print(f"rodbvp: accuracy policy, target relative error {ACCURACY:g} of the loads and parameters of every "
-              f"point (Richardson estimate), corrector tolerance adapted from {loosest:g} (adapt_tol)")
+        print(f"rodbvp: accuracy policy, target relative error {ACCURACY:g} of the loads, end states and "
+              f"parameters of every point (Richardson estimate), corrector tolerance adapted from {loosest:g} "
+              "(adapt_tol)")
     else:
         print(f"rodbvp: fixed corrector tolerance {args.tol:g} (adapt_tol off, no error estimate)")
     print(f"times: median of {args.repeat}, serial, one thread; AUTO = its own Total Time "

@@ -14,18 +14,20 @@ of its error**, and the tolerance of the next corrector is chosen from it:
   always in that range: on the buckled elastica (exact: elliptic integrals) the estimate with
   2^4 - 1 came out up to 2.2 times below the distance of the points from the exact branch.  The
   error of the point is therefore taken as the difference of the two over 2^ESTIMATE_ORDER - 1
-  with ESTIMATE_ORDER = RESIDUAL_ORDER, the safe side of that range.  What is compared is u = (y(-L/2), p) and y(L/2): the loads at both ends (the internal
-  force and moment, through the curvatures), the states at the second end (its position and
-  rotation, which the branch tables report) and every unknown parameter, the continuation
-  parameter among them, each relative to its size (at least the branch's scale of it,
+  with ESTIMATE_ORDER = RESIDUAL_ORDER, the safe side of that range.  What is compared is u =
+  (y(-L/2), p) and y(L/2): the loads at both ends (the internal force and moment, through the
+  curvatures), the states at the second end (its position and rotation, which the branch tables
+  report) and every unknown parameter, the continuation parameter among them, each relative to
+  its size (at least the branch's scale of it,
   :class:`~rodbvp.continuation.points.BranchScales`).  With u alone, the end height of the
   buckled Greenhill rod came out 1.1e-8 from AUTO-07p's at an accuracy of 1e-8
   (benchmarks/bench_auto.py);
 * **the tolerance**: the residual is O(h^3) where the error is O(h^4), so the error goes as
   tol^(4/3), and the next tolerance is tol (target / error)^(3/4) with the target a
   ACCURACY_SAFETY-th of ``accuracy``, moved by at most TOL_CHANGE per point and kept between
-  TIGHTEST_TOL and ``tol`` (the first corrector's tolerance is the loosest).  A point whose estimate exceeds ``accuracy`` is corrected again at the tighter
-  tolerance (ACCURACY_RETRIES times at most; then it is kept, with a branch warning).
+  TIGHTEST_TOL and ``tol`` (the first corrector's tolerance is the loosest).  A point whose
+  estimate exceeds ``accuracy`` is corrected again at the tighter tolerance (ACCURACY_RETRIES
+  times at most; then it is kept, with a branch warning).
 
 On a branch that the discretisation represents exactly (a helix or a straight rod in their
 frames) the estimate is round-off and the tolerance stays at ``tol``: the accepted points are

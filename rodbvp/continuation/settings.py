@@ -48,9 +48,9 @@ class ContinuationSettings:
     #: tolerance of the correctors that locate special points (None: the tightest of the
     #: segment's points' tolerances and tol)
     locate_tol: float | None = None
-    #: the relative error of the loads and parameters of every point of the branch: each
-    #: point's error is estimated and the corrector tolerance chosen from it along the branch,
-    #: starting from tol (:mod:`rodbvp.continuation.accuracy`)
+    #: the relative error of the loads, the end states and the parameters of every point of
+    #: the branch: each point's error is estimated and the corrector tolerance chosen from it
+    #: along the branch, starting from tol (:mod:`rodbvp.continuation.accuracy`)
     accuracy: float = 1e-8
     #: choose the corrector tolerance to meet ``accuracy`` (False: tol throughout, no estimate)
     adapt_tol: bool = True

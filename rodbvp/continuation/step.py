@@ -8,12 +8,13 @@ with the arclength condition (W t).(W (u - u_ref)) = ds to round-off (``solve(..
 roundoff=True)``): solve_bvp stops Newton at residuals ~ tol, and near a branch point a
 corrector stopped at residual r lies ~ r / sigma off the branch along the bifurcation mode; at
 a transcritical point that moves the BP test at first order, enough to flip its sign at a point
-0.006 from the root (problem (c) at alpha = pi/64, where every singular value is small).  A corrector that converges may still have left the
-branch: near a branch point another branch passes close by, and a long step can land on it.
-:func:`step_offset` measures how far a corrected point lies from the tangent line it was
-predicted on, in the branch's scaled coordinates; on a smooth branch that offset is the
-branch's curvature times ds^2 / 2, so the secant turns from the tangent by about half the
-tangent's own turn, and an offset above ds tan(max_turn) is a jump.
+0.006 from the root (problem (c) at alpha = pi/64, where every singular value is small).  A
+corrector that converges may still have left the branch: near a branch point another branch
+passes close by, and a long step can land on it. :func:`step_offset` measures how far a
+corrected point lies from the tangent line it was predicted on, in the branch's scaled
+coordinates; on a smooth branch that offset is the branch's curvature times ds^2 / 2, so the
+secant turns from the tangent by about half the tangent's own turn, and an offset above ds
+tan(max_turn) is a jump.
 """
 
 from __future__ import annotations

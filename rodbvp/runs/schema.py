@@ -352,8 +352,8 @@ SETTING_KEYS: dict[str, tuple[ValueType, str]] = {
                       "adapt_tol = false: every corrector's)"),
     "locate_tol": (POSITIVE, "tolerance of the correctors that locate special points (default: the tightest of "
                              "the segment's points' and tol)"),
-    "accuracy": (POSITIVE, "relative error of the loads and parameters of every point (the `error` column): the "
-                           "tolerance is chosen along the branch to meet it"),
+    "accuracy": (POSITIVE, "relative error of the loads, the end states and the parameters of every point "
+                           "(the `error` column): the tolerance is chosen along the branch to meet it"),
     "adapt_tol": (Boolean(), "choose the tolerance from each point's estimated error to meet `accuracy` "
                              "(false: `tol` throughout)"),
     "max_nodes": (Number(lower=5, integer=True), "mesh nodes at most"),
