@@ -83,7 +83,8 @@ def _quadratic_energy(k1, k2, k3, quad, S, G, dG, third) -> float:
 
 @njit(cache=True, error_model="numpy", inline="always")
 def _core_point(core, nu, exps, coefs, ccoef, quad, want_jac, work, f, J, pcoefs, pquad):
-    """Core right-hand side f (5,) at one point; with want_jac also J (5, 6 + k) =
+    """Core right-hand side f (5,) at one point; with want_jac (True, or None: see
+    :func:`evaluate_system`) also J (5, 6 + k) =
     df/d(core, nu, p_1..p_k), the last k columns those of the linear energy parameters whose
     term sets are the rows of ``pcoefs`` (k, n) / ``pquad`` (k, 14).
 
@@ -96,9 +97,10 @@ def _core_point(core, nu, exps, coefs, ccoef, quad, want_jac, work, f, J, pcoefs
     k1, k2, k3 = core[0], core[1], core[2]
     P1, P2 = core[3], core[4]
     if exps is None or quad[0] != 0.0:  # exps is None: a quadratic energy, the else pruned
-        energy = _quadratic_energy(k1, k2, k3, quad, S, G, dG, want_jac)
+        energy = _quadratic_energy(k1, k2, k3, quad, S, G, dG, want_jac is not None)
     else:
-        energy = evaluate_energy_into(k1, k2, k3, exps, coefs, ccoef, S, G, dG, want_jac, powers, order)
+        energy = evaluate_energy_into(k1, k2, k3, exps, coefs, ccoef, S, G, dG, want_jac is not None, powers,
+                                      order)
     T = k2 * S[0] - k1 * S[1]
     v[0], v[1], v[2] = P1, P2, T
     _solve3(G, v, u)
@@ -110,7 +112,7 @@ def _core_point(core, nu, exps, coefs, ccoef, quad, want_jac, work, f, J, pcoefs
     Fvec[0] = -P2 - k3 * S[0] + k1 * S[2]
     Fvec[1] = P1 - k3 * S[1] + k2 * S[2]
     Fvec[2] = -W
-    if not want_jac:
+    if want_jac is None:
         return energy, T, W
     n_linear = pcoefs.shape[0]
     for x in range(N_INPUT + n_linear):
@@ -202,7 +204,7 @@ def _cylindrical(S, Fvec, dS, dF, want_jac, out, dout):
     N = Fm * S[2] - Jt * Fvec[2]
     out[0] = N / D
     out[1] = Fvec[2] / Fm
-    if not want_jac:
+    if want_jac is None:
         return
     for x in range(dout.shape[1]):
         dFm = (Fvec[0] * dF[0, x] + Fvec[1] * dF[1, x] + Fvec[2] * dF[2, x]) / Fm
@@ -273,7 +275,7 @@ def _twist_free_terms(core, omega, f, J, want_jac):
     f[1] += rate * k1
     f[3] -= rate * P2
     f[4] += rate * P1
-    if want_jac:
+    if want_jac is not None:
         J[0, 1] -= rate
         J[0, 2] -= k2
         J[1, 0] += rate
@@ -295,6 +297,11 @@ def evaluate_system(y, nu, length, frame_rate, helical_rate, codes, exps, coefs,
                     pcoefs, pquad, want_jac):
     """dy/dt (n, m), and with want_jac df/dy (n, n, m) and df/d(nu, L, p_1..p_k) (n, 2 + k, m).
 
+    ``want_jac`` is True or None (not False): Numba compiles a kernel for each and prunes the
+    ``want_jac is None`` branches, so the right-hand side alone carries no Jacobian code.  As a
+    runtime flag, the Jacobian code that was never executed made the right-hand side of the
+    planar elastica 10 times slower (325 against 31 ns per node).
+
     ``codes`` is :attr:`rodbvp.equations.layout.StateLayout.codes`; ``frame_rate`` the
     turning rate omega of a twist-free layout's reference frame (ignored otherwise),
     ``helical_rate`` the rate Omega at which a frame layout's rows are turned back about z;
@@ -305,8 +312,8 @@ def evaluate_system(y, nu, length, frame_rate, helical_rate, codes, exps, coefs,
     n_linear = pcoefs.shape[0]
     n_inputs = N_INPUT + n_linear
     dydt = np.zeros((n, m))
-    jac_y = np.zeros((n, n, m)) if want_jac else np.zeros((n, n, 0))
-    jac_p = np.zeros((n, 2 + n_linear, m)) if want_jac else np.zeros((n, 2 + n_linear, 0))
+    jac_y = np.zeros((n, n, m)) if want_jac is not None else np.zeros((n, n, 0))
+    jac_p = np.zeros((n, 2 + n_linear, m)) if want_jac is not None else np.zeros((n, 2 + n_linear, 0))
     work = _workspace(n_inputs)
     S, dS, Fvec, dF = work[0], work[8], work[13], work[14]
     core = np.empty(N_CORE)
@@ -329,7 +336,7 @@ def evaluate_system(y, nu, length, frame_rate, helical_rate, codes, exps, coefs,
         if twist_free:
             _twist_free_terms(core, frame_rate, f, J, want_jac)
             dydt[twist_row, col] = length * (core[2] - frame_rate)
-            if want_jac:
+            if want_jac is not None:
                 jac_y[twist_row, codes[2], col] = length
                 jac_p[twist_row, 1, col] = core[2] - frame_rate
         for i in range(N_CORE):
@@ -337,7 +344,7 @@ def evaluate_system(y, nu, length, frame_rate, helical_rate, codes, exps, coefs,
             if r < 0:
                 continue
             dydt[r, col] = length * f[i]
-            if want_jac:
+            if want_jac is not None:
                 jac_p[r, 0, col] = length * J[i, NU]
                 jac_p[r, 1, col] = f[i]
                 for kk in range(n_linear):
@@ -350,7 +357,7 @@ def evaluate_system(y, nu, length, frame_rate, helical_rate, codes, exps, coefs,
             _cylindrical(S, Fvec, dS, dF, want_jac, cyl, dcyl)
             for i in range(2):
                 dydt[cyl_row + i, col] = length * cyl[i]
-                if want_jac:
+                if want_jac is not None:
                     jac_p[cyl_row + i, 0, col] = length * dcyl[i, NU]
                     jac_p[cyl_row + i, 1, col] = cyl[i]
                     for kk in range(n_linear):
@@ -369,9 +376,9 @@ def evaluate_system(y, nu, length, frame_rate, helical_rate, codes, exps, coefs,
                 _helical_terms(q, y, frame_row, col, helical_rate, fr)
             for i in range(7):
                 dydt[frame_row + i, col] = length * fr[i]
-                if want_jac:
+                if want_jac is not None:
                     jac_p[frame_row + i, 1, col] = fr[i]
-            if want_jac:
+            if want_jac is not None:
                 _frame_jac(q, kappa, dfr_q, dfr_k)
                 for i in range(7):
                     for jj in range(4):
@@ -393,7 +400,7 @@ def evaluate_system(y, nu, length, frame_rate, helical_rate, codes, exps, coefs,
             dydt[plane_row, col] = length * core[1]
             dydt[plane_row + 1, col] = length * np.sin(psi)
             dydt[plane_row + 2, col] = length * np.cos(psi)
-            if want_jac:
+            if want_jac is not None:
                 jac_y[plane_row, codes[1], col] = length
                 jac_y[plane_row + 1, plane_row, col] = length * np.cos(psi)
                 jac_y[plane_row + 2, plane_row, col] = -length * np.sin(psi)
@@ -419,7 +426,7 @@ def observables(y, nu, codes, exps, coefs, ccoef, quad):
     pcoefs, pquad = no_linear_parameters(coefs.shape[0])
     for col in range(m):
         _gather_core(y, col, codes, core)
-        energy = _core_point(core, nu, exps, coefs, ccoef, quad, False, work, f, J, pcoefs, pquad)[0]
+        energy = _core_point(core, nu, exps, coefs, ccoef, quad, None, work, f, J, pcoefs, pquad)[0]
         out[0, col], out[1, col], out[2, col] = Fvec[0], Fvec[1], Fvec[2]
         out[3, col] = Fvec[0] ** 2 + Fvec[1] ** 2 + Fvec[2] ** 2
         out[4, col] = Fvec[0] * S[0] + Fvec[1] * S[1] + Fvec[2] * S[2]
@@ -457,7 +464,7 @@ def equilibrium_residuals(y, dyds, nu, frame_rate, codes, exps, coefs, ccoef, qu
             dcore[1] -= rate * core[0]
             dcore[3] += rate * core[4]
             dcore[4] -= rate * core[3]
-        T = _core_point(core, nu, exps, coefs, ccoef, quad, False, work, f, J, pcoefs, pquad)[1]
+        T = _core_point(core, nu, exps, coefs, ccoef, quad, None, work, f, J, pcoefs, pquad)[1]
         dS3 = G[2, 0] * dcore[0] + G[2, 1] * dcore[1] + G[2, 2] * dcore[2]
         dS1 = G[0, 0] * dcore[0] + G[0, 1] * dcore[1] + G[0, 2] * dcore[2]
         dS2 = G[1, 0] * dcore[0] + G[1, 1] * dcore[1] + G[1, 2] * dcore[2]

@@ -167,7 +167,7 @@ class RodEquations:
         pcoefs, pquad = self.linear_columns(())
         return kernels.evaluate_system(self.states(y), float(nu), float(length), self.layout.frame_rate,
                                        self.layout.helical_rate, *self.kernel_arguments(energy),
-                                       pcoefs, pquad, False)[0]
+                                       pcoefs, pquad, None)[0]
 
     def rhs_and_jacobian(self, y: np.ndarray, nu: float, length: float = 1.0, energy: EnergyValues = None,
                          columns: Sequence[str] | None = None):
