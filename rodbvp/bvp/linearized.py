@@ -48,6 +48,15 @@ def _stage(A, B, idx, X, scale, K, out):
                     out[i, j] += a * (X[l, j] + scale * K[l, j])
 
 
+@njit(cache=True, error_model="numpy", inline="always")
+def _store(history, step, X):
+    """history[step] = X, element by element: the slice assignment compiles Numba's
+    shape-mismatch error formatting, about 3 s of every cold start."""
+    for i in range(X.shape[0]):
+        for j in range(X.shape[1]):
+            history[step, i, j] = X[i, j]
+
+
 @njit(cache=True, error_model="numpy")
 def _rk4_linear(A, B, h, record):
     """Integrate X' = A X + B on a uniform grid; A (n, n, 2N+1), B (n, k, 2N+1) sampled at
@@ -64,7 +73,7 @@ def _rk4_linear(A, B, h, record):
     k1, k2, k3, k4 = np.empty((n, n + k)), np.empty((n, n + k)), np.empty((n, n + k)), np.empty((n, n + k))
     for step in range(steps):
         if record:
-            history[step] = X
+            _store(history, step, X)
         _stage(A, B, 2 * step, X, 0.0, X, k1)
         _stage(A, B, 2 * step + 1, X, 0.5 * h, k1, k2)
         _stage(A, B, 2 * step + 1, X, 0.5 * h, k2, k3)
@@ -73,7 +82,7 @@ def _rk4_linear(A, B, h, record):
             for j in range(n + k):
                 X[i, j] += (h / 6.0) * (k1[i, j] + 2.0 * k2[i, j] + 2.0 * k3[i, j] + k4[i, j])
     if record:
-        history[steps] = X
+        _store(history, steps, X)
     return X, history
 
 

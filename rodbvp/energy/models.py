@@ -238,18 +238,28 @@ class EnergyModel:
 
     # -- evaluation (NumPy-facing; the solver uses the compiled kernels) ---------
     def _evaluate(self, kappa: np.ndarray):
+        """(F, S, G, dG) at kappa: in closed form for a quadratic model (no compiled kernel, so
+        that building and checking one costs no compilation), else by the compiled polynomial."""
         kappa = np.asarray(kappa, dtype=float)
         flat = kappa.reshape(3, -1)
-        exps, coefs, ccoef, _ = self.kernel_data()
         m = flat.shape[1]
-        F = np.empty(m)
-        S = np.empty((3, m))
-        G = np.empty((3, 3, m))
-        dG = np.empty((3, 3, 3, m))
-        s, g, dg = np.empty(3), np.empty((3, 3)), np.empty((3, 3, 3))
-        for col in range(m):
-            F[col] = evaluate_energy(flat[0, col], flat[1, col], flat[2, col], exps, coefs, ccoef, s, g, dg)
-            S[:, col], G[:, :, col], dG[:, :, :, col] = s, g, dg
+        if self.is_quadratic:
+            quad = self.quadratic_data()
+            G0, b = quad[1:10].reshape(3, 3), quad[10:13]
+            S = G0 @ flat + b[:, None]
+            F = 0.5 * np.einsum("im,im->m", flat, S - b[:, None]) + b @ flat + quad[13]
+            G = np.repeat(G0[:, :, None], m, axis=2)
+            dG = np.zeros((3, 3, 3, m))
+        else:
+            exps, coefs, ccoef, _ = self.kernel_data()
+            F = np.empty(m)
+            S = np.empty((3, m))
+            G = np.empty((3, 3, m))
+            dG = np.empty((3, 3, 3, m))
+            s, g, dg = np.empty(3), np.empty((3, 3)), np.empty((3, 3, 3))
+            for col in range(m):
+                F[col] = evaluate_energy(flat[0, col], flat[1, col], flat[2, col], exps, coefs, ccoef, s, g, dg)
+                S[:, col], G[:, :, col], dG[:, :, :, col] = s, g, dg
         shape = kappa.shape[1:]
         return (
             F.reshape(shape),
