@@ -126,3 +126,22 @@ def test_model_from_config():
         model_from_config({"model": "plastic"})
     with pytest.raises(EnergyModelError, match="chi9"):
         model_from_config({"model": "isotropic", "chi9": 1.0})
+
+
+@pytest.mark.parametrize("name", [n for n, m in MODELS.items() if m.is_quadratic])
+def test_closed_form_of_quadratic_models_is_the_compiled_polynomial(name, rng):
+    """A quadratic model evaluates itself in closed form (no compiled kernel); the compiled
+    general polynomial evaluator, another implementation, gives the same F, S, G and dG = 0."""
+    from rodbvp.energy.kernels import evaluate_energy
+
+    model = MODELS[name]
+    kappa = _random_kappa(rng)
+    F, S, G, dG = model._evaluate(kappa)
+    exps, coefs, ccoef, _ = model.kernel_data()
+    s, g, dg = np.empty(3), np.empty((3, 3)), np.empty((3, 3, 3))
+    for col in range(kappa.shape[1]):
+        value = evaluate_energy(*kappa[:, col], exps, coefs, ccoef, s, g, dg)
+        assert F[col] == pytest.approx(value, rel=1e-14, abs=1e-14)
+        np.testing.assert_allclose(S[:, col], s, rtol=1e-14, atol=1e-14)
+        np.testing.assert_allclose(G[:, :, col], g, rtol=1e-14, atol=1e-14)
+        np.testing.assert_array_equal(dG[:, :, :, col], dg)

@@ -313,3 +313,26 @@ def test_twist_free_states_invert_material_states(rng):
     material, states = layout.material_states(y)
     np.testing.assert_allclose(layout.from_material(states, y[layout.row("theta")]), y, atol=1e-14)
     assert material == StateLayout(cylindrical=True, frame=True)
+
+
+@pytest.mark.parametrize("model, layout", [(m, lay) for m, lay in JACOBIAN_CASES if MODELS[m].is_quadratic])
+def test_quadratic_fast_path_is_the_general_polynomial(model, layout, rng):
+    """Quadratic energies run the kernels with exps = None (the general-polynomial path pruned);
+    the same states through the general path (its exponents, the quadratic flag cleared) give
+    the same right-hand side and Jacobians."""
+    from rodbvp.equations import kernels
+
+    equations = RodEquations(MODELS[model], LAYOUTS[layout])
+    nu, length = rng.normal(), rng.uniform(0.5, 3.0)
+    y = _regular_states(rng, equations, nu)
+    fast = equations.kernel_arguments()
+    assert fast.exponents is None
+    exponents, coefficients, curvature, quadratic = MODELS[model].kernel_data()
+    general = fast._replace(exponents=exponents, quadratic=np.zeros_like(quadratic))
+    pcoefs, pquad = equations.linear_columns()
+    layout_args = (float(nu), float(length), equations.layout.frame_rate, equations.layout.helical_rate)
+    for want_jac in (None, True):
+        expected = kernels.evaluate_system(y, *layout_args, *general, pcoefs, np.zeros_like(pquad), want_jac)
+        computed = kernels.evaluate_system(y, *layout_args, *fast, pcoefs, pquad, want_jac)
+        for a, b in zip(computed, expected):
+            np.testing.assert_allclose(a, b, rtol=1e-13, atol=1e-13 * max(1.0, np.abs(b).max(initial=0.0)))
