@@ -64,7 +64,8 @@ from rodbvp.energy.models import anisotropic_kirchhoff
 from rodbvp.equations.layout import StateLayout
 from rodbvp.equations.system import RodEquations
 from rodbvp.exact.helix import Helix
-from rodbvp.problems.helix_problems import FORCE_AXIS_KINDS, FORCE_AXIS_MARGIN, force_axis_conditions
+from rodbvp.problems.helix_problems import (FORCE_AXIS_KINDS, checked_length, force_axis_conditions,
+                                            force_axis_domain)
 
 #: The phase conditions that replace the isotropic gauge (module docstring).
 PHASES = ("start", "symmetric")
@@ -116,19 +117,15 @@ def anisotropic_force_axis_problem(helix: Helix, kind: str = "a", chi2: float = 
     """
     if kind not in FORCE_AXIS_KINDS:
         raise ProblemDefinitionError(f"force-axis problem kind must be one of {FORCE_AXIS_KINDS}, got {kind!r}")
-    length = helix.default_length if length is None else float(length)
-    if not np.isfinite(length) or length <= 0.0:
-        raise ProblemDefinitionError(f"helix problems need a positive finite length, got {length}")
+    length = checked_length(helix, length)
     if not np.isfinite(chi2) or chi2 <= 0.0:
         raise ProblemDefinitionError(f"chi2 = k2/k1 must be positive, got {chi2}")
     condition = _phase_condition(phase)
     helix = replace(helix, s0=-length / 2 if phase == "start" else 0.0)
     tau0 = helix.torsion
-    margin = FORCE_AXIS_MARGIN / helix.radius
-    if helix.alpha == 0.0 or abs(helix.s3 - tau0) < margin:
-        raise ProblemDefinitionError(
-            f"a force-axis problem needs a helix that carries a force: alpha = {helix.alpha:g}, s3 = "
-            f"{helix.s3:g}, tau0 = {tau0:g} give f0 = {helix.force:.3g}; start at |s3 - tau0| >= {margin:g}")
+    reason = (f"at s3 = tau0 = {tau0:.6g} the zeroth-order helix carries no force: the force axis, and with "
+              "it the cylindrical coordinates of this problem, are undefined")
+    s3_domain = force_axis_domain(helix, reason)
     layout = StateLayout(cylindrical=True)
     energy = anisotropic_kirchhoff(chi2=1.0, chi3=helix.chi3, c3=helix.c3)
     equations = RodEquations(energy, layout)
@@ -138,10 +135,6 @@ def anisotropic_force_axis_problem(helix: Helix, kind: str = "a", chi2: float = 
     conditions = (condition + C.axial_twist("s3")
                   + C.value("phi", "start", float(phi[0])) + C.value("z", "start", float(z[0])))
     conditions += force_axis_conditions(helix, kind, phi, z)
-    sign = 1.0 if helix.force > 0 else -1.0
-    reason = (f"at s3 = tau0 = {tau0:.6g} the zeroth-order helix carries no force: the force axis, and with "
-              "it the cylindrical coordinates of this problem, are undefined")
-    s3_domain = (tau0 + margin, np.inf) if sign > 0 else (-np.inf, tau0 - margin)
     gauges = (
         ("kappa1(-L/2) = 0" if phase == "start" else "Delta kappa2 = 0")
         + ": the phase of the cross section; a gauge at chi2 = 1, a physical end condition for chi2 != 1",
@@ -151,7 +144,7 @@ def anisotropic_force_axis_problem(helix: Helix, kind: str = "a", chi2: float = 
     problem = BoundaryValueProblem(
         equations, conditions, {"nu": helix.tension, "L": length, "s3": helix.s3, CHI2: float(chi2)},
         name=f"anisotropic helix problem ({kind}, phase {phase})", gauges=gauges,
-        domain={"s3": ParameterDomain(*s3_domain, reason),
+        domain={"s3": s3_domain,
                 CHI2: ParameterDomain(0.0, np.inf, "chi2 = k2/k1 must stay positive (dS/dkappa invertible)")},
     )
     return problem, (t, y, np.array([helix.tension]))

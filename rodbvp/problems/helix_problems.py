@@ -85,12 +85,34 @@ def helix_mesh(helix: Helix, length: float, nodes: int) -> tuple[np.ndarray, np.
     return t, length * t
 
 
-def _phased(helix: Helix, length: float | None) -> tuple[float, Helix]:
-    """(length, the helix phased so that its material frame is the Frenet frame at -L/2)."""
+def checked_length(helix: Helix, length: float | None) -> float:
+    """L of a helix problem: ``length``, default 2 pi rho0, refused unless positive and finite."""
     length = helix.default_length if length is None else float(length)
     if not np.isfinite(length) or length <= 0.0:
         raise ProblemDefinitionError(f"helix problems need a positive finite length, got {length}")
+    return length
+
+
+def _phased(helix: Helix, length: float | None) -> tuple[float, Helix]:
+    """(length, the helix phased so that its material frame is the Frenet frame at -L/2)."""
+    length = checked_length(helix, length)
     return length, replace(helix, s0=-length / 2)
+
+
+def force_axis_domain(helix: Helix, reason: str) -> ParameterDomain:
+    """The side of s3 = tau0 on which ``helix`` lies, FORCE_AXIS_MARGIN / rho0 away from it: the
+    twists of a force-axis problem about it (``reason`` says why s3 = tau0 is excluded).  A
+    helix that carries no force there is refused."""
+    tau0 = helix.torsion
+    margin = FORCE_AXIS_MARGIN / helix.radius
+    if helix.alpha == 0.0 or abs(helix.s3 - tau0) < margin:
+        raise ProblemDefinitionError(
+            f"a force-axis problem needs a helix that carries a force: alpha = {helix.alpha:g}, "
+            f"s3 = {helix.s3:g}, tau0 = {tau0:g} give f0 = {helix.force:.3g} (the force vanishes at "
+            f"s3 = tau0 and on the straight line alpha = 0); start at |s3 - tau0| >= {margin:g}"
+        )
+    side = (tau0 + margin, np.inf) if helix.force > 0 else (-np.inf, tau0 - margin)
+    return ParameterDomain(*side, reason)
 
 
 def _frenet_layout(helix: Helix, **blocks: bool) -> StateLayout:
@@ -161,13 +183,10 @@ def force_axis_problem(helix: Helix, kind: str = "a", length: float | None = Non
         raise ProblemDefinitionError(f"force-axis problem kind must be one of {FORCE_AXIS_KINDS}, got {kind!r}")
     length, helix = _phased(helix, length)
     tau0 = helix.torsion
-    margin = FORCE_AXIS_MARGIN / helix.radius
-    if helix.alpha == 0.0 or abs(helix.s3 - tau0) < margin:
-        raise ProblemDefinitionError(
-            f"a force-axis problem needs a helix that carries a force: alpha = {helix.alpha:g}, "
-            f"s3 = {helix.s3:g}, tau0 = {tau0:g} give f0 = {helix.force:.3g} (the force vanishes at "
-            f"s3 = tau0 and on the straight line alpha = 0); start at |s3 - tau0| >= {margin:g}"
-        )
+    reason = (f"at s3 = tau0 = {tau0:.6g} the helix carries no force: the force axis, and with it "
+              "the cylindrical coordinates of this problem, are undefined (the frame problems "
+              "clamped_helix and pinned_helix pass through it)")
+    domain = force_axis_domain(helix, reason)
     layout = _frenet_layout(helix, cylindrical=True)
     equations = RodEquations(helix.energy_model(), layout)
     t, s = helix_mesh(helix, length, nodes)
@@ -178,11 +197,6 @@ def force_axis_problem(helix: Helix, kind: str = "a", length: float | None = Non
         + C.value("phi", "start", float(phi[0])) + C.value("z", "start", float(z[0]))
     )
     conditions += force_axis_conditions(helix, kind, phi, z)
-    sign = 1.0 if helix.force > 0 else -1.0
-    reason = (f"at s3 = tau0 = {tau0:.6g} the helix carries no force: the force axis, and with it "
-              "the cylindrical coordinates of this problem, are undefined (the frame problems "
-              "clamped_helix and pinned_helix pass through it)")
-    domain = (tau0 + margin, np.inf) if sign > 0 else (-np.inf, tau0 - margin)
     problem = BoundaryValueProblem(
         equations, conditions, {"nu": helix.tension, "L": length, "s3": helix.s3},
         name=f"helix problem ({kind})",
@@ -190,7 +204,7 @@ def force_axis_problem(helix: Helix, kind: str = "a", length: float | None = Non
                 "theta(-L/2) = 0: the Frenet reference frame starts as the material frame",
                 "phi(-L/2): rotation about the force axis", "z(-L/2): translation along it"),
         trivial=_trivial(helix, layout, length, lambda p: _on_side(helix, p["s3"], reason)),
-        domain={"s3": ParameterDomain(*domain, reason)},
+        domain={"s3": domain},
     )
     return problem, (t, y, np.array([helix.tension]))
 
