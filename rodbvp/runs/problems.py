@@ -75,6 +75,15 @@ def _helix_builder(builder: Callable, **fixed) -> Callable[[dict], tuple]:
     return build
 
 
+def _force_axis_keys(builder: Callable) -> tuple[Key, ...]:
+    """The helix's keys and ``conditions``, the force-axis problem (a), (b) or (c) (the
+    builder's ``kind``)."""
+    from rodbvp.problems import helix_problems as hp
+
+    return _helix_keys(builder) + (Key("conditions", Choice(hp.FORCE_AXIS_KINDS), "the end conditions (a), (b) or (c)",
+                                       _defaults(builder)["kind"]),)
+
+
 def _force_axis_builder(builder: Callable) -> Callable[[dict], tuple]:
     """A force-axis builder fed from a config (its key ``conditions`` is the builder's ``kind``)."""
     helix_builder = _helix_builder(builder)
@@ -165,9 +174,7 @@ def _kinds() -> dict[str, ProblemKind]:
             "`conditions = \"a\"` (rho fixed at the ends, Delta phi and Delta z held: families I and III), "
             "`\"b\"` (rho fixed, |F| and J held: family II) or `\"c\"` (Delta phi, Delta z held, rho' = 0 at "
             "the ends: family II).  Defined on one side of s3 = tau0 (where the force vanishes).",
-            _helix_keys(hp.force_axis_problem) + (
-                Key("conditions", Choice(hp.FORCE_AXIS_KINDS), "the end conditions (a), (b) or (c)",
-                    _defaults(hp.force_axis_problem)["kind"]),),
+            _force_axis_keys(hp.force_axis_problem),
             ("s3", "L"), "`s3`", "cylindrical",
             "the paper's critical twists, both roots: families I and III for (a), II for (b) and (c).",
             _force_axis_builder(hp.force_axis_problem), _force_axis_relations),
@@ -177,9 +184,7 @@ def _kinds() -> dict[str, ProblemKind]:
             "the isotropic helix at `s3` is continued in chi2 from 1 to `chi2` before the run, which then "
             "continues the deformed anisotropic helix in `s3` (the twist at the first end).  `phase` is the "
             "condition that fixes the turn of the cross section, a gauge only at chi2 = 1.",
-            _helix_keys(ah.switch_on_anisotropy) + (
-                Key("conditions", Choice(hp.FORCE_AXIS_KINDS), "the end conditions (a), (b) or (c)",
-                    _defaults(ah.switch_on_anisotropy)["kind"]),
+            _force_axis_keys(ah.switch_on_anisotropy) + (
                 Key("chi2", POSITIVE, "the stiffness ratio k2/k1 of the run", _defaults(ah.switch_on_anisotropy)["chi2"]),
                 Key("phase", Choice(ah.PHASES), "kappa1(-L/2) = 0 (\"start\") or Delta kappa2 = 0 (\"symmetric\")",
                     _defaults(ah.switch_on_anisotropy)["phase"])),
