@@ -325,33 +325,31 @@ def run_rodbvp_greenhill(runs: dict[str, Run], accuracy: dict, max_steps: int = 
     # no step straddles both split BPs: ds_max = 0.5 moves the twist by about 0.05 near them
     # in rodbvp's scaled arclength (AUTO's DSMAX = 0.1 by about 0.07); the lower bound is
     # below the start (a start on a bound would be an end point)
-    engine = Continuation(problem, "twist", ContinuationSettings(ds=0.5, ds_max=0.5, max_steps=max_steps,
-                                                                bounds=(-1.0, 10.0), **accuracy))
-    straight = engine.run(engine.start_point(guess))
-    middle = time.perf_counter()
-    if runs is None:
-        return
-    _rodbvp_branch(runs["straight"], straight, middle - start, "end_Z")
-    engine.settings = ContinuationSettings(ds=0.1, ds_max=1.0, max_steps=max_steps,
-                                           bounds=(TWIST_END, 20.0), **accuracy)
-    buckled = _switched(engine, straight)
-    _rodbvp_branch(runs["buckled"], buckled, time.perf_counter() - middle, "end_Z")
+    straight = ContinuationSettings(ds=0.5, ds_max=0.5, max_steps=max_steps, bounds=(-1.0, 10.0), **accuracy)
+    buckled = ContinuationSettings(ds=0.1, ds_max=1.0, max_steps=max_steps, bounds=(TWIST_END, 20.0), **accuracy)
+    _run_rodbvp(runs, start, Continuation(problem, "twist", straight), guess, buckled, "end_Z")
 
 
 def run_rodbvp_elastica(runs: dict[str, Run], accuracy: dict, max_steps: int = 2000):
     start = time.perf_counter()
     problem, guess = elastica_pinned(0.0, nodes=101)
-    engine = Continuation(problem, "P", ContinuationSettings(ds=1.0, ds_max=5.0, max_steps=max_steps,
-                                                            bounds=(-1.0, 100.0), **accuracy))
+    straight = ContinuationSettings(ds=1.0, ds_max=5.0, max_steps=max_steps, bounds=(-1.0, 100.0), **accuracy)
+    buckled = ContinuationSettings(ds=1.0, ds_max=3.0, max_steps=max_steps, bounds=(0.0, ELASTICA_END), **accuracy)
+    _run_rodbvp(runs, start, Continuation(problem, "P", straight), guess, buckled, "end_z")
+
+
+def _run_rodbvp(runs: dict[str, Run] | None, start: float, engine: Continuation, guess,
+                buckled_settings: ContinuationSettings, observable: str) -> None:
+    """The straight branch from ``guess`` and, switched onto at its first BP, the buckled one
+    under ``buckled_settings``, each timed (from ``start``) into ``runs`` (None: warm-up only)."""
     straight = engine.run(engine.start_point(guess))
     middle = time.perf_counter()
     if runs is None:
         return
-    _rodbvp_branch(runs["straight"], straight, middle - start, "end_z")
-    engine.settings = ContinuationSettings(ds=1.0, ds_max=3.0, max_steps=max_steps,
-                                           bounds=(0.0, ELASTICA_END), **accuracy)
+    _rodbvp_branch(runs["straight"], straight, middle - start, observable)
+    engine.settings = buckled_settings
     buckled = _switched(engine, straight)
-    _rodbvp_branch(runs["buckled"], buckled, time.perf_counter() - middle, "end_z")
+    _rodbvp_branch(runs["buckled"], buckled, time.perf_counter() - middle, observable)
 
 
 def warm_up(accuracy: dict, start_twist: float) -> None:

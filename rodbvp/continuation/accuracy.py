@@ -81,11 +81,12 @@ def error_estimate(problem: ArclengthProblem, solution: Solution, scales: Branch
     mesh = coarse_mesh(solution.t)
     # the coarse collocation solution itself, to round-off: whether that mesh is fine enough
     # for tol is not the question (a mesh too coarse gives a large estimate, as it should)
-    coarse = newton_on_mesh(problem, mesh, solution(mesh), solution.p)
+    guess = (mesh, solution(mesh), solution.p)
+    coarse = newton_on_mesh(problem, *guess)
     if coarse.singular or not coarse.at_roundoff:
-        # solve_bvp's damped Newton, with the checks (a failure there is no estimate)
-        coarse = solve(problem, (mesh, solution(mesh), solution.p), tol=tol * 2 ** RESIDUAL_ORDER,
-                       fixed_mesh=True, roundoff=True)
+        # the checked solve, whose fallback is solve_bvp's damped Newton (a failure there is no
+        # estimate); rare: it retries this Newton first
+        coarse = solve(problem, guess, tol=tol * 2 ** RESIDUAL_ORDER, fixed_mesh=True, roundoff=True)
         if not coarse.converged:
             return np.inf
     n = solution.y.shape[0]
