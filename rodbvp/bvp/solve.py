@@ -131,8 +131,9 @@ class Solution:
         return self.loads()["energy"]
 
     def loads(self) -> dict[str, float]:
-        """f = |F|, j = J (NaN where F = 0 to round-off, FORCE_ROUNDOFF), nu, energy, s3 (at the first end) and L: the
-        columns of a branch table, computed once from :meth:`check_grid_observables`."""
+        """f = |F|, j = J (NaN where F = 0 to round-off, FORCE_ROUNDOFF), nu, energy, s3 (at the
+        first end) and L: the columns of a branch table, computed once from
+        :meth:`check_grid_observables`."""
         if self._loads is None:
             t = np.linspace(T_START, T_END, CHECK_POINTS)
             obs = self.check_grid_observables()
@@ -144,7 +145,7 @@ class Solution:
                 j = float((obs["F_dot_S"] / force).mean())
             else:
                 j = float("nan")  # F = 0 to round-off: its direction, and J with it, is noise
-            self._loads = {"f": float(np.sqrt(obs["F_squared"]).mean()), "j": j, "nu": self.nu,
+            self._loads = {"f": float(force.mean()), "j": j, "nu": self.nu,
                            "energy": float(simpson(obs["energy_density"], x=t) * self.length),
                            "s3": float(obs["S3"][0]), "L": self.length}
         return dict(self._loads)
