@@ -44,7 +44,7 @@ def test_collocation_jacobian_matches_finite_differences(case, rng):
     system = CollocationSystem(problem, solution.t)
     y = solution.y + 1e-3 * rng.standard_normal(solution.y.shape)  # off the solution, all blocks at work
     p = solution.p * (1 + 1e-3)
-    jac = system.jacobian(y, p, system.evaluate(y, p)).toarray()
+    jac = system.jacobian(y, p, system.evaluate(y, p)).tocsc().toarray()
     n, m = y.shape
     x = np.concatenate([y.ravel(order="F"), p])
     columns = rng.choice(x.size, size=min(x.size, 60), replace=False)

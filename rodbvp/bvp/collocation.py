@@ -40,8 +40,8 @@ import numpy as np
 from numba import njit
 from scipy.interpolate import CubicHermiteSpline
 from scipy.sparse import csc_matrix
-from scipy.sparse.linalg import splu
 
+from rodbvp.bvp.block_elimination import BlockLU, SingularJacobianError, block_lu
 from rodbvp.bvp.problem import BoundaryValueProblem
 
 #: A chord iteration keeps its factorisation while every correction is at most this fraction
@@ -70,25 +70,16 @@ LOBATTO_WEIGHTS = (32.0 / 45.0, 49.0 / 90.0)
 
 
 @njit(cache=True)
-def _jacobian_csc(h, df_dy, df_dy_mid, df_dp, df_dp_mid, dbc_dya, dbc_dyb, dbc_dp):
-    """(data, indices, indptr) of the collocation system's Jacobian in compressed columns.
-
-    Unknowns are ordered node by node (y_0, ..., y_m-1) and then p; rows are the m - 1
-    interval residuals and then the n + k end conditions.  The blocks (Kierzenka & Shampine,
-    p. 306, with y_i+1/2 differentiated through its f_i, f_i+1 terms):
-    d/dy_i = -I - h/6 (A_i + 2 M_i) - h^2/12 M_i A_i, d/dy_i+1 = I - h/6 (A_i+1 + 2 M_i)
-    + h^2/12 M_i A_i+1, d/dp = -h/6 (B_i + B_i+1 + 4 (C_i + h/8 M_i (B_i - B_i+1))), with A, B
+def _jacobian_blocks(h, df_dy, df_dy_mid, df_dp, df_dp_mid):
+    """The interval blocks of the collocation system's Jacobian: D0[i] = d res_i / d y_i,
+    D1[i] = d res_i / d y_i+1 and P[i] = d res_i / d p (Kierzenka & Shampine, p. 306, with
+    y_i+1/2 differentiated through its f_i, f_i+1 terms):
+    D0 = -I - h/6 (A_i + 2 M_i) - h^2/12 M_i A_i, D1 = I - h/6 (A_i+1 + 2 M_i)
+    + h^2/12 M_i A_i+1, P = -h/6 (B_i + B_i+1 + 4 (C_i + h/8 M_i (B_i - B_i+1))), with A, B
     df/dy, df/dp at the nodes and M, C at the midpoints.
     """
     n, _, m = df_dy.shape
     k = df_dp.shape[1]
-    rows_bc = n + k
-    bc_row0 = (m - 1) * n
-    nnz = 2 * (m - 1) * n * n + 2 * rows_bc * n + ((m - 1) * n + rows_bc) * k
-    data = np.empty(nnz)
-    indices = np.empty(nnz, dtype=np.int32)
-    indptr = np.empty(m * n + k + 1, dtype=np.int32)
-    # the interval blocks, D0[i] = d res_i / d y_i and D1[i] = d res_i / d y_i+1, P[i] = d res_i / d p
     D0 = np.empty((m - 1, n, n))
     D1 = np.empty((m - 1, n, n))
     P = np.empty((m - 1, n, k))
@@ -119,6 +110,24 @@ def _jacobian_csc(h, df_dy, df_dy_mid, df_dp, df_dp_mid, dbc_dya, dbc_dyb, dbc_d
                     coupled += M[r, s] * (df_dp[s, c, i] - df_dp[s, c, i + 1])
                 P[i, r, c] = -hi / 6.0 * (df_dp[r, c, i] + df_dp[r, c, i + 1]
                                           + 4.0 * (df_dp_mid[r, c, i] + 0.125 * hi * coupled))
+    return D0, D1, P
+
+
+@njit(cache=True)
+def _csc(D0, D1, P, Ba, Bb, Bp):
+    """(data, indices, indptr) of the Jacobian with these blocks in compressed columns.
+
+    Unknowns are ordered node by node (y_0, ..., y_m-1) and then p; rows are the m - 1
+    interval residuals and then the n + k end conditions (:mod:`rodbvp.bvp.block_elimination`).
+    """
+    intervals, n, k = P.shape
+    m = intervals + 1
+    rows_bc = n + k
+    bc_row0 = (m - 1) * n
+    nnz = 2 * (m - 1) * n * n + 2 * rows_bc * n + ((m - 1) * n + rows_bc) * k
+    data = np.empty(nnz)
+    indices = np.empty(nnz, dtype=np.int32)
+    indptr = np.empty(m * n + k + 1, dtype=np.int32)
     pos = 0
     col = 0
     for j in range(m):
@@ -137,7 +146,7 @@ def _jacobian_csc(h, df_dy, df_dy_mid, df_dp, df_dp_mid, dbc_dya, dbc_dyb, dbc_d
             if j == 0 or j == m - 1:
                 for r in range(rows_bc):
                     indices[pos] = bc_row0 + r
-                    data[pos] = dbc_dya[r, c] if j == 0 else dbc_dyb[r, c]
+                    data[pos] = Ba[r, c] if j == 0 else Bb[r, c]
                     pos += 1
             col += 1
     for c in range(k):
@@ -149,11 +158,38 @@ def _jacobian_csc(h, df_dy, df_dy_mid, df_dp, df_dp_mid, dbc_dya, dbc_dyb, dbc_d
                 pos += 1
         for r in range(rows_bc):
             indices[pos] = bc_row0 + r
-            data[pos] = dbc_dp[r, c]
+            data[pos] = Bp[r, c]
             pos += 1
         col += 1
     indptr[col] = pos
     return data, indices, indptr
+
+
+@dataclass
+class CollocationJacobian:
+    """The Jacobian of the collocation system by its blocks (the interval blocks D0, D1, P and
+    the end conditions' Ba, Bb, Bp; :mod:`rodbvp.bvp.block_elimination`)."""
+
+    D0: np.ndarray
+    D1: np.ndarray
+    P: np.ndarray
+    Ba: np.ndarray
+    Bb: np.ndarray
+    Bp: np.ndarray
+
+    @property
+    def blocks(self) -> tuple[np.ndarray, ...]:
+        return self.D0, self.D1, self.P, self.Ba, self.Bb, self.Bp
+
+    def factorized(self) -> BlockLU:
+        """Its LU factors (:func:`rodbvp.bvp.block_elimination.block_lu`)."""
+        return block_lu(*self.blocks)
+
+    def tocsc(self) -> csc_matrix:
+        """The whole matrix, sparse."""
+        intervals, n, k = self.P.shape
+        size = (intervals + 1) * n + k
+        return csc_matrix(_csc(*self.blocks), shape=(size, size))
 
 
 @dataclass
@@ -186,21 +222,18 @@ class CollocationSystem:
         bc = self.problem.bc(y[:, 0], y[:, -1], p)
         return CollocationState(np.concatenate([col_res.ravel(order="F"), bc]), y_mid, f, f_mid, col_res)
 
-    def jacobian(self, y: np.ndarray, p: np.ndarray, state: CollocationState) -> csc_matrix:
+    def jacobian(self, y: np.ndarray, p: np.ndarray, state: CollocationState) -> CollocationJacobian:
         df_dy, df_dp = self.problem.fun_jac(self.t, y, p)
         df_dy_mid, df_dp_mid = self.problem.fun_jac(self.t_mid, state.y_mid, p)
         dbc_dya, dbc_dyb, dbc_dp = self.problem.bc_jac(y[:, 0], y[:, -1], p)
         n, m = y.shape
-        k = p.size
-        if k == 0:
+        if p.size == 0:
             df_dp, df_dp_mid = np.zeros((n, 0, m)), np.zeros((n, 0, m - 1))
             dbc_dp = np.zeros((n, 0))
-        data, indices, indptr = _jacobian_csc(self.h, np.ascontiguousarray(df_dy), np.ascontiguousarray(df_dy_mid),
-                                              np.ascontiguousarray(df_dp), np.ascontiguousarray(df_dp_mid),
-                                              np.ascontiguousarray(dbc_dya), np.ascontiguousarray(dbc_dyb),
-                                              np.ascontiguousarray(dbc_dp))
-        size = n * m + k
-        return csc_matrix((data, indices, indptr), shape=(size, size))
+        contiguous = np.ascontiguousarray
+        blocks = _jacobian_blocks(self.h, contiguous(df_dy), contiguous(df_dy_mid), contiguous(df_dp),
+                                  contiguous(df_dp_mid))
+        return CollocationJacobian(*blocks, contiguous(dbc_dya), contiguous(dbc_dyb), contiguous(dbc_dp))
 
     def rms_residuals(self, y: np.ndarray, p: np.ndarray, state: CollocationState) -> np.ndarray:
         """solve_bvp's RMS relative residual of the cubic Hermite solution on each interval
@@ -246,16 +279,28 @@ def _relative_size(step: np.ndarray, y: np.ndarray, p: np.ndarray) -> float:
 
 
 @njit(cache=True)
-def _roundoff_residual(data, indices, indptr, x, seed):
+def _roundoff_residual(D0, D1, P, Ba, Bb, Bp, y, p, seed):
     """eps (|J| |x|)_i with a pseudo-random sign per row: the residual that round-off alone
-    leaves, at the componentwise scale of its terms.  The signs come from the linear
-    congruential generator x -> (1664525 x + 1013904223) mod 2^32 (Numerical Recipes' constants)
-    started at ``seed``, so that every solve is reproducible."""
-    out = np.zeros(indptr.size - 1)
-    for col in range(indptr.size - 1):
-        size = abs(x[col])
-        for pos in range(indptr[col], indptr[col + 1]):
-            out[indices[pos]] += abs(data[pos]) * size
+    leaves, at the componentwise scale of its terms (J by its blocks, x = (y, p)).  The signs
+    come from the linear congruential generator x -> (1664525 x + 1013904223) mod 2^32
+    (Numerical Recipes' constants) started at ``seed``, so that every solve is reproducible."""
+    intervals, n, k = P.shape
+    out = np.zeros(intervals * n + n + k)
+    for i in range(intervals):
+        for r in range(n):
+            total = 0.0
+            for c in range(n):
+                total += abs(D0[i, r, c]) * abs(y[c, i]) + abs(D1[i, r, c]) * abs(y[c, i + 1])
+            for c in range(k):
+                total += abs(P[i, r, c]) * abs(p[c])
+            out[i * n + r] = total
+    for r in range(n + k):
+        total = 0.0
+        for c in range(n):
+            total += abs(Ba[r, c]) * abs(y[c, 0]) + abs(Bb[r, c]) * abs(y[c, intervals])
+        for c in range(k):
+            total += abs(Bp[r, c]) * abs(p[c])
+        out[intervals * n + r] = total
     state = np.uint64(seed)
     for row in range(out.size):
         state = (np.uint64(1664525) * state + np.uint64(1013904223)) % np.uint64(2 ** 32)
@@ -264,12 +309,11 @@ def _roundoff_residual(data, indices, indptr, x, seed):
     return out
 
 
-def _roundoff_correction(lu, jac: csc_matrix, y: np.ndarray, p: np.ndarray) -> float:
+def _roundoff_correction(lu: BlockLU, jac: CollocationJacobian, y: np.ndarray, p: np.ndarray) -> float:
     """The relative size of the Newton correction that round-off in the residual alone causes:
     J^-1 applied to eps |J| |x| (the componentwise scale of the residual's terms, as in Oettli
     and Prager's backward error) with pseudo-random signs (:func:`_roundoff_residual`)."""
-    x = np.concatenate([y.ravel(order="F"), p])
-    noise = _roundoff_residual(jac.data, jac.indices, jac.indptr, x, NOISE_SEED)
+    noise = _roundoff_residual(*jac.blocks, y, p, NOISE_SEED)
     return _relative_size(lu.solve(noise), y, p)
 
 
@@ -289,12 +333,8 @@ def newton_on_mesh(problem: BoundaryValueProblem, t: np.ndarray, y: np.ndarray, 
         if lu is None:
             jac = system.jacobian(y, p, state)
             try:
-                # node-by-node order is already the band of the block-bidiagonal system (its
-                # border, the end conditions and the parameters, fills only the last rows and
-                # columns): COLAMD's reordering costs more than it saves (601-node Greenhill rod:
-                # 8.8 ms and 172k nonzeros in L + U against 11.9 ms and 207k)
-                lu = splu(jac, permc_spec="NATURAL")
-            except RuntimeError:  # exactly singular
+                lu = jac.factorized()
+            except SingularJacobianError:
                 singular = True
                 break
             factorizations += 1

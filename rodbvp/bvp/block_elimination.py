@@ -1,0 +1,212 @@
+"""Gaussian elimination with partial pivoting on the block structure of the collocation
+Jacobian (the linear algebra of :mod:`rodbvp.bvp.collocation`).
+
+solve_bvp's collocation equations on m nodes couple each interval's n residuals to the states
+at its two ends and to the k parameters; the n + k end conditions couple the states at both
+ends and the parameters.  With the unknowns ordered node by node (y_0, ..., y_m-1, p) and the
+rows interval by interval, then the end conditions, the Jacobian is
+
+    [ D0_0  D1_0                  P_0 ]
+    [       D0_1  D1_1            P_1 ]
+    [              ...   ...      ... ]
+    [             D0_m-2  D1_m-2  P_m-2 ]
+    [ Ba                    Bb    Bp  ]
+
+The elimination here takes the node columns in order.  The rows that can hold an entry in the
+columns of y_i are interval i's and the n + k rows carried from the steps before (the end
+conditions, combined with the pivots' rows; they also hold entries in the columns of y_m-1
+and p).  So step i picks its n pivots by partial pivoting among those 2n + k rows, which is
+every row with an entry in those columns, and eliminates them: this is Gaussian elimination
+with partial pivoting of the whole matrix in this column order, with its stability, done in
+dense (2n + k) x (3n + k) panels instead of a general sparse factorisation.  The n + k rows
+left after the last interval form a dense system in (y_m-1, p).  (The same elimination, with
+the parameters condensed, is the linear algebra of collocation codes such as COLSYS and
+AUTO; this one is written for solve_bvp's residual ordering.)
+
+Rows whose entry in the pivot column is an exact zero are skipped, as are the columns of
+y_m-1 while no row of a step has entries there (end conditions at the first end only).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from numba import njit
+
+
+@njit(cache=True)
+def _factor(D0, D1, P, Ba, Bb, Bp):
+    """The elimination of the module docstring.  Returns (pivots, lower, upper, final,
+    final_pivots, singular): per interval step the panel row swapped into each pivot
+    position, the multipliers and the n pivot rows (columns: y_i, y_i+1, y_m-1, p), then the
+    LU factors of the last dense block in (y_m-1, p); ``singular`` is True where a pivot is
+    an exact zero (the matrix is singular)."""
+    intervals, n, _ = D0.shape
+    k = P.shape[2]
+    rows = 2 * n + k
+    width = 3 * n + k
+    last, par = 2 * n, 3 * n  # the column offsets of y_m-1 and p in a panel
+    pivots = np.zeros((intervals, n), dtype=np.int64)
+    lower = np.zeros((intervals, rows, n))
+    upper = np.zeros((intervals, n, width))
+    final = np.zeros((n + k, n + k))
+    final_pivots = np.zeros(n + k, dtype=np.int64)
+    panel = np.zeros((rows, width))
+    carried = np.zeros((n + k, width))  # the carried rows: y_i (at 0), -, y_m-1, p
+    carried[:, :n] = Ba
+    carried[:, last:last + n] = Bb
+    carried[:, par:] = Bp
+    for i in range(intervals):
+        panel[:, :] = 0.0
+        panel[:n, :n] = D0[i]
+        panel[:n, n:2 * n] = D1[i]
+        panel[:n, par:] = P[i]
+        panel[n:, :] = carried
+        if i == intervals - 1:  # y_i+1 is y_m-1: one set of columns
+            panel[:, n:2 * n] += panel[:, last:last + n]
+            panel[:, last:last + n] = 0.0
+        for c in range(n):
+            best, piv = 0.0, c
+            for r in range(c, rows):
+                size = abs(panel[r, c])
+                if size > best:
+                    best, piv = size, r
+            if best == 0.0:
+                return pivots, lower, upper, final, final_pivots, True
+            pivots[i, c] = piv
+            if piv != c:  # as in the rhs, which _solve swaps column by column
+                for j in range(c, width):
+                    panel[c, j], panel[piv, j] = panel[piv, j], panel[c, j]
+            # whether the pivot row reaches into the columns of y_m-1 (only end-condition rows do)
+            reaches_last = False
+            for j in range(last, last + n):
+                if panel[c, j] != 0.0:
+                    reaches_last = True
+                    break
+            inverse = 1.0 / panel[c, c]
+            for r in range(c + 1, rows):
+                if panel[r, c] == 0.0:
+                    continue
+                factor = panel[r, c] * inverse
+                lower[i, r, c] = factor
+                panel[r, c] = 0.0
+                for j in range(c + 1, last):
+                    panel[r, j] -= factor * panel[c, j]
+                if reaches_last:
+                    for j in range(last, last + n):
+                        panel[r, j] -= factor * panel[c, j]
+                for j in range(par, width):
+                    panel[r, j] -= factor * panel[c, j]
+        upper[i] = panel[:n]
+        carried[:, :] = 0.0
+        carried[:, :n] = panel[n:, n:2 * n]
+        carried[:, last:] = panel[n:, last:]
+    # the dense block in (y_m-1, p): its columns are the carried rows' y_i+1 and p columns
+    final[:, :n] = carried[:, :n]
+    final[:, n:] = carried[:, par:]
+    size = n + k
+    for c in range(size):
+        best, piv = 0.0, c
+        for r in range(c, size):
+            if abs(final[r, c]) > best:
+                best, piv = abs(final[r, c]), r
+        if best == 0.0:
+            return pivots, lower, upper, final, final_pivots, True
+        final_pivots[c] = piv
+        if piv != c:  # the multipliers of earlier columns stay where they were computed
+            for j in range(c, size):
+                final[c, j], final[piv, j] = final[piv, j], final[c, j]
+        for r in range(c + 1, size):
+            final[r, c] /= final[c, c]
+            for j in range(c + 1, size):
+                final[r, j] -= final[r, c] * final[c, j]
+    return pivots, lower, upper, final, final_pivots, False
+
+
+@njit(cache=True)
+def _solve(pivots, lower, upper, final, final_pivots, b):
+    """x with J x = b from the factors of :func:`_factor` (b ordered as the residual)."""
+    intervals, rows, n = lower.shape
+    size = final.shape[0]
+    k = size - n
+    m = intervals + 1
+    last, par = 2 * n, 3 * n
+    reduced = np.empty((intervals, n))  # the pivot rows' right-hand sides
+    v = np.empty(rows)
+    carried = b[intervals * n:].copy()
+    for i in range(intervals):
+        v[:n] = b[i * n:(i + 1) * n]
+        v[n:] = carried
+        for c in range(n):
+            piv = pivots[i, c]
+            if piv != c:
+                v[c], v[piv] = v[piv], v[c]
+            for r in range(c + 1, rows):
+                v[r] -= lower[i, r, c] * v[c]
+        reduced[i] = v[:n]
+        carried[:] = v[n:]
+    # the dense block: forward and back substitution
+    z = carried
+    for c in range(size):
+        piv = final_pivots[c]
+        if piv != c:
+            z[c], z[piv] = z[piv], z[c]
+        for r in range(c + 1, size):
+            z[r] -= final[r, c] * z[c]
+    for c in range(size - 1, -1, -1):
+        for j in range(c + 1, size):
+            z[c] -= final[c, j] * z[j]
+        z[c] /= final[c, c]
+    x = np.empty(m * n + k)
+    x[(m - 1) * n:m * n] = z[:n]
+    x[m * n:] = z[n:]
+    end = x[(m - 1) * n:m * n]
+    p = x[m * n:]
+    for i in range(intervals - 1, -1, -1):
+        nxt = x[(i + 1) * n:(i + 2) * n]
+        for c in range(n - 1, -1, -1):
+            s = reduced[i, c]
+            for j in range(c + 1, n):
+                s -= upper[i, c, j] * x[i * n + j]
+            for j in range(n):
+                s -= upper[i, c, n + j] * nxt[j]
+            if i < intervals - 1:
+                for j in range(n):
+                    s -= upper[i, c, last + j] * end[j]
+            for j in range(k):
+                s -= upper[i, c, par + j] * p[j]
+            x[i * n + c] = s / upper[i, c, c]
+    return x
+
+
+@dataclass
+class BlockLU:
+    """The factors of a collocation Jacobian given by its blocks (module docstring)."""
+
+    pivots: np.ndarray
+    lower: np.ndarray
+    upper: np.ndarray
+    final: np.ndarray
+    final_pivots: np.ndarray
+
+    def solve(self, b: np.ndarray) -> np.ndarray:
+        """x with J x = b."""
+        return _solve(self.pivots, self.lower, self.upper, self.final, self.final_pivots,
+                      np.ascontiguousarray(b, dtype=float))
+
+
+class SingularJacobianError(ArithmeticError):
+    """A pivot of the elimination was an exact zero: the collocation Jacobian is singular."""
+
+
+def block_lu(D0: np.ndarray, D1: np.ndarray, P: np.ndarray, Ba: np.ndarray, Bb: np.ndarray,
+             Bp: np.ndarray) -> BlockLU:
+    """Factorise the collocation Jacobian with interval blocks D0 = d res_i / d y_i,
+    D1 = d res_i / d y_i+1, P = d res_i / d p (shapes (m - 1, n, n), (m - 1, n, n),
+    (m - 1, n, k)) and end-condition blocks Ba, Bb, Bp (shapes (n + k, n), (n + k, n),
+    (n + k, k)).  Raises :class:`SingularJacobianError` where it is exactly singular."""
+    *factors, singular = _factor(D0, D1, P, Ba, Bb, Bp)
+    if singular:
+        raise SingularJacobianError("the collocation Jacobian is exactly singular")
+    return BlockLU(*factors)
