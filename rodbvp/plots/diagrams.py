@@ -10,11 +10,8 @@ from __future__ import annotations
 from collections.abc import Mapping
 from pathlib import Path
 
-import matplotlib
-
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-import pandas as pd  # noqa: E402
+from matplotlib.figure import Figure
+import pandas as pd
 
 #: Marker, colour and legend text per special-point type (EPs are drawn small and unlabelled
 #: in the legend only where a branch ends on one).
@@ -54,7 +51,7 @@ def bifurcation_diagram(points: pd.DataFrame, x: str = "value", y: str = "amplit
     ax : matplotlib Axes, optional
         Draw into it (default: a new figure).
     path : path, optional
-        Save there (and close the figure).
+        Save there.
 
     Returns
     -------
@@ -66,7 +63,8 @@ def bifurcation_diagram(points: pd.DataFrame, x: str = "value", y: str = "amplit
         parameter = str(points["parameter"].iloc[0])
     figure = None
     if ax is None:
-        figure, ax = plt.subplots(figsize=DIAGRAM_SIZE, constrained_layout=True)
+        figure = Figure(figsize=DIAGRAM_SIZE, layout="constrained")
+        ax = figure.subplots()
     else:
         figure = ax.figure
     origins = dict(origins or {})
@@ -103,7 +101,6 @@ def bifurcation_diagram(points: pd.DataFrame, x: str = "value", y: str = "amplit
     ax.legend(fontsize="small", frameon=False)
     if path is not None:
         figure.savefig(path, dpi=150)
-        plt.close(figure)
     return figure
 
 

@@ -14,11 +14,8 @@ from __future__ import annotations
 from collections.abc import Mapping, Sequence
 from pathlib import Path
 
-import matplotlib
-
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
+from matplotlib.figure import Figure
+import numpy as np
 
 #: The families and modes of Figs. 7 and 11.
 PAPER_MODES: dict[str, tuple[int, ...]] = {"I": (1, 2), "II": (1, 3), "III": (1, 2)}
@@ -85,14 +82,15 @@ def helix_loads_figure(modes: Mapping[str, Sequence[int]] = PAPER_MODES, root: s
         Tilts to draw the curves at (default 0 .. pi/2).
     title : str, optional
     path : path, optional
-        Save there (and close the figure).
+        Save there.
 
     Returns
     -------
     matplotlib.figure.Figure
     """
     alphas = np.linspace(0.0, np.pi / 2, ALPHA_SAMPLES) if alphas is None else np.asarray(alphas, dtype=float)
-    figure, axes = plt.subplots(2, 2, figsize=(8.6, 6.6), sharex=True, constrained_layout=True)
+    figure = Figure(figsize=(8.6, 6.6), layout="constrained")
+    axes = figure.subplots(2, 2, sharex=True)
     bending = {key: np.array([scaled_loads(a, 0.0, radius, chi3)[key] for a in alphas]) for key, _ in PANELS}
     for ax, (key, label) in zip(axes.flat, PANELS):
         ax.plot(alphas, bending[key], "--", color="0.45", lw=1.2, label="pure bending ($s_3 = 0$)")
@@ -122,7 +120,6 @@ def helix_loads_figure(modes: Mapping[str, Sequence[int]] = PAPER_MODES, root: s
                              f"($L = 2\\pi\\rho_0$, $\\chi_3 = {chi3:.3g}$, {which})")
     if path is not None:
         figure.savefig(path, dpi=150)
-        plt.close(figure)
     return figure
 
 
@@ -130,7 +127,8 @@ def critical_twist_figure(modes: Mapping[str, Sequence[int]] = PAPER_MODES, chi3
                           radius: float = 1.0, located=None, path: Path | str | None = None):
     """rho0 s3 at the critical twists against alpha, both roots, with the located BPs."""
     alphas = np.linspace(0.0, np.pi / 2, ALPHA_SAMPLES)
-    figure, ax = plt.subplots(figsize=(6.4, 4.6), constrained_layout=True)
+    figure = Figure(figsize=(6.4, 4.6), layout="constrained")
+    ax = figure.subplots()
     tau0 = np.sin(2 * alphas) / 2
     ax.plot(alphas, tau0 * radius, ":", color="0.4", lw=1.2, label=r"$s_3 = \tau_0$ (no force)")
     for family, family_modes in modes.items():
@@ -152,7 +150,6 @@ def critical_twist_figure(modes: Mapping[str, Sequence[int]] = PAPER_MODES, chi3
     ax.set_title(f"Critical twists of the three families ($\\chi_3 = {chi3:.3g}$, $L = 2\\pi\\rho_0$)")
     if path is not None:
         figure.savefig(path, dpi=150)
-        plt.close(figure)
     return figure
 
 
@@ -162,7 +159,7 @@ def helices_figure(alphas: Sequence[float] = tuple(np.pi * np.arange(5) / 8), ra
     from rodbvp.exact.helix import Helix
     from rodbvp.plots.shapes import _equal_3d
 
-    figure = plt.figure(figsize=(2.3 * len(alphas), 2.8), constrained_layout=True)
+    figure = Figure(figsize=(2.3 * len(alphas), 2.8), layout="constrained")
     names = {0: "0", 1: r"\pi/8", 2: r"\pi/4", 3: r"3\pi/8", 4: r"\pi/2"}
     for i, alpha in enumerate(alphas):
         ax = figure.add_subplot(1, len(alphas), i + 1, projection="3d")
@@ -180,7 +177,6 @@ def helices_figure(alphas: Sequence[float] = tuple(np.pi * np.arange(5) / 8), ra
     figure.suptitle(r"Helices of length $L = 2\pi\rho_0$; the arrow is the helical axis")
     if path is not None:
         figure.savefig(path, dpi=150)
-        plt.close(figure)
     return figure
 
 

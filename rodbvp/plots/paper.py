@@ -125,9 +125,6 @@ def regenerate(out: Path | str = "plots", runs: Path | str = "runs/plots", worke
     ax.set_xlim(0, 100)
     ax.legend(fontsize="small", frameon=False, loc="center right")
     figure.savefig(save(out / "elastica_bifurcation.png"), dpi=150)
-    import matplotlib.pyplot as plt
-
-    plt.close(figure)
     for name, title, y, file in (("greenhill_clamped", r"Greenhill's clamped rod ($\chi_3 = 1$, $L = 1$)", "end_Z",
                                   "greenhill_bifurcation.png"),
                                  ("michell_ring", r"Michell's twisted ring ($\chi_3 = 1$, $\rho = 1$)", "amplitude",

@@ -14,14 +14,12 @@ from __future__ import annotations
 from collections.abc import Sequence
 from pathlib import Path
 
-import matplotlib
+from matplotlib import colormaps
+from matplotlib.figure import Figure
+import numpy as np
 
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
-
-from rodbvp.bvp.shape import centreline as solution_centreline  # noqa: E402
-from rodbvp.bvp.shape import has_centreline, positions  # noqa: E402, F401
+from rodbvp.bvp.shape import centreline as solution_centreline
+from rodbvp.bvp.shape import has_centreline, positions  # noqa: F401
 
 #: Points along the rod at which shapes are drawn.
 SHAPE_POINTS = 301
@@ -109,7 +107,7 @@ def shapes_figure(solutions: Sequence, references: Sequence | None = None, label
         Draw reference + exaggerate * (shape - reference), as the paper does near a branch point.
     title : str, optional
     path : path, optional
-        Save there (and close the figure).
+        Save there.
     planar : bool, optional
         Draw in the (x, z) plane (default: for planar layouts).
     columns : int, optional
@@ -133,8 +131,9 @@ def shapes_figure(solutions: Sequence, references: Sequence | None = None, label
         curves = [r + exaggerate * (c - r) if r is not None and r.shape == c.shape else c
                   for c, r in zip(curves, references)]
     if planar:
-        figure, ax = plt.subplots(figsize=(5.2, 4.0), constrained_layout=True)
-        colours = plt.cm.viridis(np.linspace(0.0, 0.85, count))
+        figure = Figure(figsize=(5.2, 4.0), layout="constrained")
+        ax = figure.subplots()
+        colours = colormaps["viridis"](np.linspace(0.0, 0.85, count))
         for i, (curve, colour) in enumerate(zip(curves, colours)):
             ax.plot(curve[0], curve[2], "-", color=colour, lw=1.8, label=labels[i] if labels else None)
         drawn = [r for r in references if r is not None]
@@ -150,7 +149,7 @@ def shapes_figure(solutions: Sequence, references: Sequence | None = None, label
     else:
         columns = columns or min(count, 4)
         rows = int(np.ceil(count / columns))
-        figure = plt.figure(figsize=(PANEL * columns, PANEL * rows + (0.4 if title else 0.0)), constrained_layout=True)
+        figure = Figure(figsize=(PANEL * columns, PANEL * rows + (0.4 if title else 0.0)), layout="constrained")
         for i, (curve, reference) in enumerate(zip(curves, references)):
             ax = figure.add_subplot(rows, columns, i + 1, projection="3d")
             centre, direction = None, None
@@ -185,7 +184,6 @@ def shapes_figure(solutions: Sequence, references: Sequence | None = None, label
             figure.suptitle(title)
     if path is not None:
         figure.savefig(path, dpi=150)
-        plt.close(figure)
     return figure
 
 
