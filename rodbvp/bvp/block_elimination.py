@@ -52,20 +52,32 @@ def _factor(D0, D1, P, Ba, Bb, Bp):
     upper = np.zeros((intervals, n, width))
     final = np.zeros((n + k, n + k))
     final_pivots = np.zeros(n + k, dtype=np.int64)
+    # (element loops throughout: a slice assignment would compile numba's shape-error
+    # formatting, seconds of a cold start)
     panel = np.zeros((rows, width))
     carried = np.zeros((n + k, width))  # the carried rows: y_i (at 0), -, y_m-1, p
-    carried[:, :n] = Ba
-    carried[:, last:last + n] = Bb
-    carried[:, par:] = Bp
+    for r in range(n + k):
+        for c in range(n):
+            carried[r, c] = Ba[r, c]
+            carried[r, last + c] = Bb[r, c]
+        for c in range(k):
+            carried[r, par + c] = Bp[r, c]
     for i in range(intervals):
-        panel[:, :] = 0.0
-        panel[:n, :n] = D0[i]
-        panel[:n, n:2 * n] = D1[i]
-        panel[:n, par:] = P[i]
-        panel[n:, :] = carried
+        for r in range(n):
+            for c in range(n):
+                panel[r, c] = D0[i, r, c]
+                panel[r, n + c] = D1[i, r, c]
+                panel[r, last + c] = 0.0
+            for c in range(k):
+                panel[r, par + c] = P[i, r, c]
+        for r in range(n + k):
+            for c in range(width):
+                panel[n + r, c] = carried[r, c]
         if i == intervals - 1:  # y_i+1 is y_m-1: one set of columns
-            panel[:, n:2 * n] += panel[:, last:last + n]
-            panel[:, last:last + n] = 0.0
+            for r in range(rows):
+                for c in range(n):
+                    panel[r, n + c] += panel[r, last + c]
+                    panel[r, last + c] = 0.0
         for c in range(n):
             best, piv = 0.0, c
             for r in range(c, rows):
@@ -98,13 +110,21 @@ def _factor(D0, D1, P, Ba, Bb, Bp):
                         panel[r, j] -= factor * panel[c, j]
                 for j in range(par, width):
                     panel[r, j] -= factor * panel[c, j]
-        upper[i] = panel[:n]
-        carried[:, :] = 0.0
-        carried[:, :n] = panel[n:, n:2 * n]
-        carried[:, last:] = panel[n:, last:]
+        for r in range(n):
+            for c in range(width):
+                upper[i, r, c] = panel[r, c]
+        for r in range(n + k):
+            for c in range(n):
+                carried[r, c] = panel[n + r, n + c]
+                carried[r, n + c] = 0.0
+            for c in range(last, width):
+                carried[r, c] = panel[n + r, c]
     # the dense block in (y_m-1, p): its columns are the carried rows' y_i+1 and p columns
-    final[:, :n] = carried[:, :n]
-    final[:, n:] = carried[:, par:]
+    for r in range(n + k):
+        for c in range(n):
+            final[r, c] = carried[r, c]
+        for c in range(k):
+            final[r, n + c] = carried[r, par + c]
     size = n + k
     for c in range(size):
         best, piv = 0.0, c
@@ -134,20 +154,21 @@ def _solve(pivots, lower, upper, final, final_pivots, b):
     last, par = 2 * n, 3 * n
     reduced = np.empty((intervals, n))  # the pivot rows' right-hand sides
     v = np.empty(rows)
-    carried = b[intervals * n:].copy()
+    for r in range(n, rows):  # the end conditions' rows start as the carried ones
+        v[r] = b[intervals * n + r - n]
     for i in range(intervals):
-        v[:n] = b[i * n:(i + 1) * n]
-        v[n:] = carried
+        for r in range(n):
+            v[r] = b[i * n + r]
         for c in range(n):
             piv = pivots[i, c]
             if piv != c:
                 v[c], v[piv] = v[piv], v[c]
             for r in range(c + 1, rows):
                 v[r] -= lower[i, r, c] * v[c]
-        reduced[i] = v[:n]
-        carried[:] = v[n:]
+        for r in range(n):
+            reduced[i, r] = v[r]
     # the dense block: forward and back substitution
-    z = carried
+    z = v[n:]
     for c in range(size):
         piv = final_pivots[c]
         if piv != c:
@@ -159,8 +180,8 @@ def _solve(pivots, lower, upper, final, final_pivots, b):
             z[c] -= final[c, j] * z[j]
         z[c] /= final[c, c]
     x = np.empty(m * n + k)
-    x[(m - 1) * n:m * n] = z[:n]
-    x[m * n:] = z[n:]
+    for c in range(size):
+        x[(m - 1) * n + c] = z[c]
     end = x[(m - 1) * n:m * n]
     p = x[m * n:]
     for i in range(intervals - 1, -1, -1):
