@@ -20,7 +20,7 @@ from enum import IntEnum
 import numpy as np
 from numba import njit
 
-from rodbvp.equations.kernels import N_CORE, N_INPUT, NU, _core_point, _workspace
+from rodbvp.equations.kernels import N_CORE, N_INPUT, NU, _workspace, core_point_with_jacobian
 
 
 class Kind(IntEnum):
@@ -65,6 +65,20 @@ def _product_matrices(p, left, right):
     right[1, 0], right[1, 1], right[1, 2], right[1, 3] = x, w, z, -y
     right[2, 0], right[2, 1], right[2, 2], right[2, 3] = y, -z, w, x
     right[3, 0], right[3, 1], right[3, 2], right[3, 3] = z, y, -x, w
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def _matrix_vector(a, v, out):
+    """out = a v for a (4, 4) (written out: numba's general matrix product costs its compile)."""
+    for r in range(4):
+        out[r] = a[r, 0] * v[0] + a[r, 1] * v[1] + a[r, 2] * v[2] + a[r, 3] * v[3]
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def _row_of_product(a, b, i, out):
+    """out = row i of a b, for (4, 4) a and b."""
+    for c in range(4):
+        out[c] = a[i, 0] * b[0, c] + a[i, 1] * b[1, c] + a[i, 2] * b[2, c] + a[i, 3] * b[3, c]
 
 
 @njit(cache=True, error_model="numpy")
@@ -152,6 +166,7 @@ def evaluate_conditions(ya, yb, p, codes, exps, coefs, ccoef, quad,
     qm = np.empty(4)
     dqm = np.empty((4, 5))
     conj_a, conj_b = np.empty(4), np.empty(4)
+    post, dpost, coef, dcoef = np.empty(4), np.empty(4), np.empty(4), np.empty(4)
     turn, dturn = np.empty(4), np.empty(4)
     left, right, scratch = np.empty((4, 4)), np.empty((4, 4)), np.empty((4, 4))
     frame_row, plane_row, twist_row = codes[6], codes[7], codes[8]
@@ -177,13 +192,13 @@ def evaluate_conditions(ya, yb, p, codes, exps, coefs, ccoef, quad,
             turn[0], turn[1], turn[2], turn[3] = c_, 0.0, 0.0, -s_
             dturn[0], dturn[1], dturn[2], dturn[3] = -0.5 * s_, 0.0, 0.0, -0.5 * c_
             _product_matrices(conj_b, left, right)
-            post = right @ turn  # turn (x) conj(B)
-            dpost = right @ dturn
+            _matrix_vector(right, turn, post)  # turn (x) conj(B)
+            _matrix_vector(right, dturn, dpost)
             _product_matrices(conj_a, left, right)
             _product_matrices(post, scratch, right)
-            coef = (left @ right)[i]
+            _row_of_product(left, right, i, coef)
             _product_matrices(dpost, scratch, right)
-            dcoef = (left @ right)[i]
+            _row_of_product(left, right, i, dcoef)
             _material_quaternion(y, frame_row, twist_row, qm, dqm)
             value = _linear_in_material_quaternion(coef, qm, dqm, frame_row, twist_row, jac, r)
             if tp >= 0:
@@ -210,7 +225,7 @@ def evaluate_conditions(ya, yb, p, codes, exps, coefs, ccoef, quad,
             uses_core = True
             for c in range(N_CORE):
                 core[c] = y[codes[c]] if codes[c] >= 0 else 0.0
-            _core_point(core, p[0], exps, coefs, ccoef, quad, True, work, f, J, pcoefs, pquad)
+            core_point_with_jacobian(core, p[0], exps, coefs, ccoef, quad, work, f, J, pcoefs, pquad)
             F2 = Fvec[0] ** 2 + Fvec[1] ** 2 + Fvec[2] ** 2
             Fm = np.sqrt(F2)
             if kind == TORQUE:

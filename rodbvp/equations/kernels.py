@@ -171,6 +171,22 @@ def _core_point(core, nu, exps, coefs, ccoef, quad, want_jac, work, f, J, pcoefs
     return energy, T, W
 
 
+
+@njit(cache=True, error_model="numpy")
+def core_point_with_jacobian(core, nu, exps, coefs, ccoef, quad, work, f, J, pcoefs, pquad):
+    """:func:`_core_point` with its Jacobian as a compiled function of its own.  Kernels that
+    evaluate a few points (the end conditions) call it: inlined, it would be compiled again
+    into each of them, seconds of a cold start.  The mesh kernels inline :func:`_core_point`,
+    where a call per node would cost time."""
+    return _core_point(core, nu, exps, coefs, ccoef, quad, True, work, f, J, pcoefs, pquad)
+
+
+@njit(cache=True, error_model="numpy")
+def core_point_values(core, nu, exps, coefs, ccoef, quad, work, f, J, pcoefs, pquad):
+    """:func:`_core_point` without its Jacobian as a compiled function of its own (for the
+    kernels of observables and residuals, as :func:`core_point_with_jacobian`)."""
+    return _core_point(core, nu, exps, coefs, ccoef, quad, None, work, f, J, pcoefs, pquad)
+
 @njit(cache=True, error_model="numpy")
 def _workspace(n_inputs):
     """Scratch of :func:`_core_point` for ``n_inputs`` forward-mode columns (N_INPUT plus one per
@@ -426,7 +442,7 @@ def observables(y, nu, codes, exps, coefs, ccoef, quad):
     pcoefs, pquad = no_linear_parameters(coefs.shape[0])
     for col in range(m):
         _gather_core(y, col, codes, core)
-        energy = _core_point(core, nu, exps, coefs, ccoef, quad, None, work, f, J, pcoefs, pquad)[0]
+        energy = core_point_values(core, nu, exps, coefs, ccoef, quad, work, f, J, pcoefs, pquad)[0]
         out[0, col], out[1, col], out[2, col] = Fvec[0], Fvec[1], Fvec[2]
         out[3, col] = Fvec[0] ** 2 + Fvec[1] ** 2 + Fvec[2] ** 2
         out[4, col] = Fvec[0] * S[0] + Fvec[1] * S[1] + Fvec[2] * S[2]
@@ -464,7 +480,7 @@ def equilibrium_residuals(y, dyds, nu, frame_rate, codes, exps, coefs, ccoef, qu
             dcore[1] -= rate * core[0]
             dcore[3] += rate * core[4]
             dcore[4] -= rate * core[3]
-        T = _core_point(core, nu, exps, coefs, ccoef, quad, None, work, f, J, pcoefs, pquad)[1]
+        T = core_point_values(core, nu, exps, coefs, ccoef, quad, work, f, J, pcoefs, pquad)[1]
         dS3 = G[2, 0] * dcore[0] + G[2, 1] * dcore[1] + G[2, 2] * dcore[2]
         dS1 = G[0, 0] * dcore[0] + G[0, 1] * dcore[1] + G[0, 2] * dcore[2]
         dS2 = G[1, 0] * dcore[0] + G[1, 1] * dcore[1] + G[1, 2] * dcore[2]
