@@ -165,6 +165,26 @@ def test_shooting_matrix_matches_finite_differences():
     np.testing.assert_allclose(lin.matrix, np.array(columns).T, atol=1e-6 * np.abs(lin.matrix).max())
 
 
+
+def test_linearised_solution_between_the_steps_is_the_variational_solution(rng):
+    """Linearization.perturbation off the Runge-Kutta grid against an independent DOP853
+    integration of the variational equations X' = A X + B along the same solution."""
+    problem, (t, y, p) = clamped_helix(Helix(alpha=0.8, radius=1.0, chi3=0.7, s3=0.9))
+    solution = solution_from_states(problem, t, y, p)
+    lin = linearize(solution, record=True)
+    n, k = problem.equations.layout.n, p.size
+    direction = rng.standard_normal(n + k)
+
+    def variational(tt, x):
+        jac_y, jac_p = problem.fun_jac(np.array([tt]), solution(np.array([tt])), p)
+        return jac_y[:, :, 0] @ x + jac_p[:, :, 0] @ direction[n:]
+
+    reference = solve_ivp(variational, (-0.5, 0.5), direction[:n], method="DOP853", rtol=1e-12, atol=1e-12,
+                          dense_output=True)
+    between = np.sort(np.concatenate([[-0.5, 0.5], rng.uniform(-0.5, 0.5, 200)]))
+    expected = reference.sol(between)
+    np.testing.assert_allclose(lin.perturbation(direction, between), expected, atol=1e-9 * np.abs(expected).max())
+
 def test_exact_states_that_are_no_solution_are_flagged():
     helix = Helix(alpha=0.8, radius=1.0, chi3=0.7, s3=0.9)
     problem, (t, y, p) = clamped_helix(helix, nodes=401)

@@ -21,7 +21,6 @@ from dataclasses import dataclass
 
 import numpy as np
 from numba import njit
-from scipy.interpolate import CubicSpline
 
 from rodbvp.bvp.problem import T_END, T_START
 from rodbvp.bvp.solve import Solution
@@ -86,6 +85,33 @@ def _rk4_linear(A, B, h, record):
     return X, history
 
 
+@njit(cache=True, error_model="numpy")
+def _local_cubic(history, direction, start, step, t):
+    """(history @ direction) at the points t (n, len(t)), with history given on the uniform
+    grid start + step i: the cubic through the four grid points around each t (Lagrange),
+    error ~ step^4 like a cubic spline's, without its global solve (and with only the four
+    products history[i] @ direction that each point needs)."""
+    points, n, cols = history.shape
+    out = np.zeros((n, t.size))
+    weights = np.empty(4)
+    for col in range(t.size):
+        x = (t[col] - start) / step
+        first = min(max(int(np.floor(x)) - 1, 0), points - 4)
+        u = x - first
+        weights[0] = -(u - 1.0) * (u - 2.0) * (u - 3.0) / 6.0
+        weights[1] = u * (u - 2.0) * (u - 3.0) / 2.0
+        weights[2] = -u * (u - 1.0) * (u - 3.0) / 2.0
+        weights[3] = u * (u - 1.0) * (u - 2.0) / 6.0
+        for q in range(4):
+            w = weights[q]
+            for i in range(n):
+                total = 0.0
+                for j in range(cols):
+                    total += history[first + q, i, j] * direction[j]
+                out[i, col] += w * total
+    return out
+
+
 @dataclass(frozen=True)
 class Linearization:
     """The shooting matrix of the linearised BVP and its SVD."""
@@ -103,11 +129,11 @@ class Linearization:
         perturbation ``direction`` = (delta y(-1/2), delta p), on mesh t (n, len(t))."""
         if self.history is None:
             raise ValueError("linearize(..., record=True) is needed for perturbation()")
-        along = self.history @ direction  # (len(self.t), n)
-        # a cubic spline keeps the interpolation error (~h^4) below the collocation
-        # tolerances; linear interpolation (~h^2 = 4e-7 for 1500 steps) would not, and a
-        # predictor with a kinked error costs the corrector mesh refinements
-        return CubicSpline(self.t, along, axis=0)(t).T
+        # cubic interpolation keeps the error (~h^4, 4e-15 at DEFAULT_STEPS) below every
+        # collocation tolerance; linear interpolation (~h^2) would not
+        step = (self.t[-1] - self.t[0]) / (self.t.size - 1)
+        return _local_cubic(self.history, np.ascontiguousarray(direction, dtype=float), float(self.t[0]), step,
+                            np.ascontiguousarray(t, dtype=float))
 
     @property
     def smallest(self) -> float:
