@@ -28,7 +28,8 @@ step that cannot decrease a residual at round-off.  Here:
   factorisation above that level ends the iteration short of the floor, and the result says so.
 
 The Jacobian of the collocation system (the bordered almost-block-diagonal matrix of the
-reference's p. 306) is assembled in compiled code straight into compressed columns.
+reference's p. 306) is assembled in compiled code by its blocks and factorised by the
+structured elimination of :mod:`rodbvp.bvp.block_elimination`.
 """
 
 from __future__ import annotations
@@ -359,6 +360,8 @@ def newton_on_mesh(problem: BoundaryValueProblem, t: np.ndarray, y: np.ndarray, 
         if size <= ROUNDOFF:  # smaller than one rounding of every value
             break
         if slow:
+            if size <= FLOOR_MARGIN * floor:  # a slow contraction within round-off is noise: the floor
+                break
             lu = None
     return MeshNewtonResult(system, y, p, state, iterations, factorizations,
                             previous, singular, not singular and previous <= FLOOR_MARGIN * floor)
