@@ -48,7 +48,7 @@ def _factor(D0, D1, P, Ba, Bb, Bp):
     width = 3 * n + k
     last, par = 2 * n, 3 * n  # the column offsets of y_m-1 and p in a panel
     pivots = np.zeros((intervals, n), dtype=np.int64)
-    lower = np.zeros((intervals, rows, n))
+    lower = np.zeros((intervals, n, rows))  # lower[i, c, r]: the multiplier of row r at pivot c
     upper = np.zeros((intervals, n, width))
     final = np.zeros((n + k, n + k))
     final_pivots = np.zeros(n + k, dtype=np.int64)
@@ -101,7 +101,7 @@ def _factor(D0, D1, P, Ba, Bb, Bp):
                 if panel[r, c] == 0.0:
                     continue
                 factor = panel[r, c] * inverse
-                lower[i, r, c] = factor
+                lower[i, c, r] = factor
                 panel[r, c] = 0.0
                 for j in range(c + 1, last):
                     panel[r, j] -= factor * panel[c, j]
@@ -147,7 +147,7 @@ def _factor(D0, D1, P, Ba, Bb, Bp):
 @njit(cache=True)
 def _solve(pivots, lower, upper, final, final_pivots, b):
     """x with J x = b from the factors of :func:`_factor` (b ordered as the residual)."""
-    intervals, rows, n = lower.shape
+    intervals, n, rows = lower.shape
     size = final.shape[0]
     k = size - n
     m = intervals + 1
@@ -164,7 +164,7 @@ def _solve(pivots, lower, upper, final, final_pivots, b):
             if piv != c:
                 v[c], v[piv] = v[piv], v[c]
             for r in range(c + 1, rows):
-                v[r] -= lower[i, r, c] * v[c]
+                v[r] -= lower[i, c, r] * v[c]
         for r in range(n):
             reduced[i, r] = v[r]
     # the dense block: forward and back substitution
