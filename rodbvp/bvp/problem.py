@@ -75,7 +75,10 @@ class BoundaryValueProblem:
     domain: Mapping[str, ParameterDomain] = field(default_factory=dict)
 
     def __post_init__(self) -> None:
-        names = self.parameter_names
+        # the parameter order, and the held values in it (the problem is frozen: the solver's
+        # callbacks read them at every call)
+        names = PARAMETER_NAMES + tuple(k for k in self.parameters if k not in PARAMETER_NAMES)
+        object.__setattr__(self, "_parameter_names", names)
         for required in PARAMETER_NAMES:
             if required not in self.parameters:
                 raise ProblemDefinitionError(f"{self.name}: parameter {required!r} needs a value (or a guess)")
@@ -90,6 +93,8 @@ class BoundaryValueProblem:
                 f"conditions, but {c} are given ({labels}). Add or remove conditions, or change "
                 "which parameters are unknown."
             )
+        object.__setattr__(self, "_unknown_index", np.array([names.index(u) for u in self.unknowns], dtype=np.int64))
+        object.__setattr__(self, "_held", np.array([float(self.parameters[k]) for k in names]))
         object.__setattr__(self, "_table", self._build_table())
         # the energy parameters this problem sets: (name, position in the full vector)
         energy = tuple((name, names.index(name)) for name in self.equations.energy_parameter_names
@@ -103,20 +108,18 @@ class BoundaryValueProblem:
     @property
     def parameter_names(self) -> tuple[str, ...]:
         """Names of the full parameter vector, in kernel order."""
-        extra = tuple(k for k in self.parameters if k not in PARAMETER_NAMES)
-        return PARAMETER_NAMES + extra
+        return self._parameter_names
 
     @property
     def unknown_index(self) -> np.ndarray:
         """Positions of the unknowns in the full parameter vector."""
-        names = self.parameter_names
-        return np.array([names.index(u) for u in self.unknowns], dtype=np.int64)
+        return self._unknown_index.copy()
 
     def full_parameters(self, p_unknown: np.ndarray | None = None) -> np.ndarray:
         """The full parameter vector, with the unknowns replaced by ``p_unknown``."""
-        full = np.array([float(self.parameters[k]) for k in self.parameter_names])
+        full = self._held.copy()
         if p_unknown is not None:
-            full[self.unknown_index] = p_unknown
+            full[self._unknown_index] = p_unknown
         return full
 
     def with_parameters(self, **values: float) -> BoundaryValueProblem:
