@@ -5,7 +5,9 @@ For each case a converged solution (solve_bvp at tol) is brought to round-off on
 mesh, as the continuation does with every corrector: by solve_bvp asked for its smallest
 tolerance (100 eps, ``max_nodes`` = the mesh) and by :func:`rodbvp.bvp.collocation.newton_on_mesh`.
 Prints the times (median of REPEAT), the ratio, the factorisations Newton needed and how far
-apart the two results are.
+apart the two results are; then, for the converged Jacobian of each case, one factorisation
+and one solve by SuperLU as solve_bvp calls it (``splu``, COLAMD order) against the structured
+elimination (:mod:`rodbvp.bvp.block_elimination`), with both solutions' backward errors.
 
     python benchmarks/bench_newton.py
 """
@@ -17,8 +19,9 @@ import time
 
 import numpy as np
 from scipy.integrate import solve_bvp
+from scipy.sparse.linalg import splu
 
-from rodbvp.bvp.collocation import newton_on_mesh
+from rodbvp.bvp.collocation import CollocationSystem, newton_on_mesh
 from rodbvp.bvp.solve import SOLVE_BVP_ROUNDOFF_TOL, solve
 from rodbvp.exact.helix import Helix
 from rodbvp.problems.helix_problems import clamped_helix
@@ -62,6 +65,27 @@ def main() -> None:
         print(f"  {name}: {t.size} nodes, solve_bvp {scipy_time * 1e3:.1f} ms ({reference.niter} pass), "
               f"Newton {newton_time * 1e3:.1f} ms ({result.factorizations} factorisation(s), "
               f"{result.iterations} iterations): ratio {scipy_time / newton_time:.1f}; results {apart:.1e} apart")
+        factorisations(result.system, result)
+
+
+def backward_error(matrix, x, b) -> float:
+    """||A x - b|| / (||A|| ||x|| + ||b||), infinity norms."""
+    norm = abs(matrix).sum(axis=1).max()
+    return float(np.abs(matrix @ x - b).max() / (norm * np.abs(x).max() + np.abs(b).max()))
+
+
+def factorisations(system: CollocationSystem, result) -> None:
+    jac = system.jacobian(result.y, result.p, result.state)
+    matrix = jac.tocsc()
+    b = np.random.default_rng(0).standard_normal(matrix.shape[0])
+    superlu_time, superlu = timed(lambda: splu(matrix))
+    block_time, block = timed(jac.factorized)
+    solve_superlu, x_superlu = timed(lambda: superlu.solve(b))
+    solve_block, x_block = timed(lambda: block.solve(b))
+    print(f"    LU of the {matrix.shape[0]}-unknown Jacobian: SuperLU {superlu_time * 1e3:.2f} ms, "
+          f"block elimination {block_time * 1e3:.2f} ms (ratio {superlu_time / block_time:.1f}); solve "
+          f"{solve_superlu * 1e3:.3f} / {solve_block * 1e3:.3f} ms; backward errors "
+          f"{backward_error(matrix, x_superlu, b):.1e} / {backward_error(matrix, x_block, b):.1e}")
 
 
 if __name__ == "__main__":
