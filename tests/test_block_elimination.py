@@ -29,6 +29,8 @@ def _random_jacobian(rng, m, n, k, separated=False, zero_diagonal=False):
     (2, 3, 1, False, False),
     (3, 6, 1, True, True),
     (25, 5, 3, False, True),
+    (12, 1, 1, False, False),
+    (2, 4, 2, True, False),
 ])
 def test_block_elimination_solves_the_assembled_matrix(m, n, k, separated, zero_diagonal, rng):
     jac = _random_jacobian(rng, m, n, k, separated, zero_diagonal)
@@ -38,7 +40,8 @@ def test_block_elimination_solves_the_assembled_matrix(m, n, k, separated, zero_
     reference = np.linalg.solve(dense, b)
     scale = np.linalg.cond(dense) * np.finfo(float).eps
     assert np.max(np.abs(x - reference)) <= 1e3 * scale * np.max(np.abs(reference))
-    assert np.linalg.norm(dense @ x - b) <= 1e3 * np.finfo(float).eps * np.linalg.norm(dense, np.inf) * np.linalg.norm(x)
+    backward = np.linalg.norm(dense @ x - b) / (np.linalg.norm(dense, np.inf) * np.linalg.norm(x))
+    assert backward <= 1e3 * np.finfo(float).eps
 
 
 def test_block_elimination_pivots_like_partial_pivoting(rng):
@@ -55,7 +58,25 @@ def test_block_elimination_pivots_like_partial_pivoting(rng):
 
 def test_exactly_singular_jacobian_is_refused(rng):
     jac = _random_jacobian(rng, 10, 4, 1)
-    jac.D0[3] = 0.0  # the columns of y_3 then hold only interval 2's block and the carried rows
+    jac.D0[3] = 0.0  # with these two blocks zero, the columns of y_3 are all zero
     jac.D1[2] = 0.0
     with pytest.raises(SingularJacobianError):
         block_lu(*jac.blocks)
+
+
+def test_singular_last_block_is_refused(rng):
+    """A singular matrix whose elimination only fails in the dense block in (y_m-1, p): the
+    parameter column is zero everywhere."""
+    jac = _random_jacobian(rng, 8, 3, 1)
+    jac.P[:] = 0.0
+    jac.Bp[:] = 0.0
+    with pytest.raises(SingularJacobianError):
+        block_lu(*jac.blocks)
+
+
+def test_wrong_shapes_are_refused(rng):
+    jac = _random_jacobian(rng, 6, 3, 2)
+    with pytest.raises(ValueError, match="block Ba"):
+        block_lu(jac.D0, jac.D1, jac.P, jac.Ba[:3], jac.Bb, jac.Bp)
+    with pytest.raises(ValueError, match="right-hand side"):
+        block_lu(*jac.blocks).solve(np.ones(5))

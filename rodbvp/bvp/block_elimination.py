@@ -13,18 +13,23 @@ rows interval by interval, then the end conditions, the Jacobian is
     [ Ba                    Bb    Bp  ]
 
 The elimination here takes the node columns in order.  The rows that can hold an entry in the
-columns of y_i are interval i's and the n + k rows carried from the steps before (the end
-conditions, combined with the pivots' rows; they also hold entries in the columns of y_m-1
-and p).  So step i picks its n pivots by partial pivoting among those 2n + k rows, which is
-every row with an entry in those columns, and eliminates them: this is Gaussian elimination
-with partial pivoting of the whole matrix in this column order, with its stability, done in
-dense (2n + k) x (3n + k) panels instead of a general sparse factorisation.  The n + k rows
-left after the last interval form a dense system in (y_m-1, p).  (The same elimination, with
-the parameters condensed, is the linear algebra of collocation codes such as COLSYS and
-AUTO; this one is written for solve_bvp's residual ordering.)
+columns of y_i are interval i's and the n + k rows carried from step i - 1: the rows of its
+panel that were not chosen as pivots (at step 0, the end conditions).  Carried rows also hold
+entries in the columns of y_m-1 and p.  So step i picks its n pivots by partial pivoting among
+those 2n + k rows, which is every row with an entry in those columns, and eliminates them.
+This is Gaussian elimination with partial pivoting (GEPP) of the whole matrix in this column
+order -- the pivots are LAPACK's on the assembled matrix -- done in dense (2n + k) x (3n + k)
+panels instead of a general sparse factorisation.  The n + k rows left after the last
+interval form a dense system in (y_m-1, p).
 
-Rows whose entry in the pivot column is an exact zero are skipped, as are the columns of
-y_m-1 while no row of a step has entries there (end conditions at the first end only).
+It has GEPP's stability, including GEPP's known weakness: with end conditions that couple
+both ends (closure, periodicity) the growth of the pivots can be exponential in the length
+of the interval for some problems (Wright, SIAM J. Sci. Comput. 14, 1993), as in SuperLU or
+LAPACK on the same matrix.  The Newton iteration that uses it measures its corrections
+against the round-off floor and falls back to solve_bvp where it does not converge.
+
+Rows whose entry in the pivot column is an exact zero are skipped, and so are the columns of
+y_m-1 for a pivot row with no entries there (every interval's own row).
 """
 
 from __future__ import annotations
@@ -213,12 +218,17 @@ class BlockLU:
 
     def solve(self, b: np.ndarray) -> np.ndarray:
         """x with J x = b."""
-        return _solve(self.pivots, self.lower, self.upper, self.final, self.final_pivots,
-                      np.ascontiguousarray(b, dtype=float))
+        intervals, n, _ = self.lower.shape
+        size = (intervals + 1) * n + self.final.shape[0] - n
+        b = np.ascontiguousarray(b, dtype=float)
+        if b.shape != (size,):
+            raise ValueError(f"the right-hand side needs shape ({size},), got {b.shape}")
+        return _solve(self.pivots, self.lower, self.upper, self.final, self.final_pivots, b)
 
 
 class SingularJacobianError(ArithmeticError):
-    """A pivot of the elimination was an exact zero: the collocation Jacobian is singular."""
+    """No nonzero pivot: every candidate was an exact zero (or not a number) -- the collocation
+    Jacobian is singular to working precision, or not finite."""
 
 
 def block_lu(D0: np.ndarray, D1: np.ndarray, P: np.ndarray, Ba: np.ndarray, Bb: np.ndarray,
@@ -226,8 +236,16 @@ def block_lu(D0: np.ndarray, D1: np.ndarray, P: np.ndarray, Ba: np.ndarray, Bb: 
     """Factorise the collocation Jacobian with interval blocks D0 = d res_i / d y_i,
     D1 = d res_i / d y_i+1, P = d res_i / d p (shapes (m - 1, n, n), (m - 1, n, n),
     (m - 1, n, k)) and end-condition blocks Ba, Bb, Bp (shapes (n + k, n), (n + k, n),
-    (n + k, k)).  Raises :class:`SingularJacobianError` where it is exactly singular."""
+    (n + k, k)).  Raises :class:`SingularJacobianError` where no pivot is nonzero."""
+    intervals, n, k = P.shape
+    expected = {"D0": (intervals, n, n), "D1": (intervals, n, n), "Ba": (n + k, n), "Bb": (n + k, n), "Bp": (n + k, k)}
+    for name, block in (("D0", D0), ("D1", D1), ("Ba", Ba), ("Bb", Bb), ("Bp", Bp)):
+        if block.shape != expected[name]:
+            raise ValueError(f"block {name} needs shape {expected[name]} (from P's {P.shape}), got {block.shape}")
+    if intervals < 1:
+        raise ValueError("a collocation Jacobian needs at least one interval (two nodes)")
     *factors, singular = _factor(D0, D1, P, Ba, Bb, Bp)
     if singular:
-        raise SingularJacobianError("the collocation Jacobian is exactly singular")
+        raise SingularJacobianError("the collocation Jacobian is singular to working precision (a column "
+                                    "without a nonzero pivot) or not finite")
     return BlockLU(*factors)
