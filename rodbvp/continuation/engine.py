@@ -118,11 +118,13 @@ class Continuation:
 
     # -- points ----------------------------------------------------------------
     def analyse(self, solution: Solution, previous_tangent: np.ndarray | None, scales: BranchScales,
-                orientation: float = 1.0) -> Point:
+                orientation: float = 1.0, steps: int | None = None) -> Point:
         """The point of a solution of the extended problem (its tangent oriented along
-        ``previous_tangent``, or by ``orientation`` without one), test functions and events."""
-        return analyse(solution, scales, self.settings.variational_steps, previous_tangent, orientation,
-                       self.settings.event_measures)
+        ``previous_tangent``, or by ``orientation`` without one), test functions and events,
+        with ``steps`` Runge-Kutta steps of the variational solution (default:
+        variational_steps)."""
+        steps = self.settings.variational_steps if steps is None else steps
+        return analyse(solution, scales, steps, previous_tangent, orientation, self.settings.event_measures)
 
     def start_point(self, guess) -> Solution:
         """Solve the held problem at the start and return it as an extended solution."""
@@ -192,7 +194,7 @@ class Continuation:
             # estimated: the branch's first step is)
             first.tangent = initial_tangent / np.linalg.norm(initial_tangent)
         else:
-            first = self._accurate(first, first, 0.0, scales)
+            first = self._accurate(first, first, 0.0, scales, self.settings.variational_steps)
         self._record(branch, self._labelled(first, "EP"), 0)
         return self._continue(branch, first, step=0, switched=initial_tangent is not None)
 
@@ -236,8 +238,12 @@ class Continuation:
             scales, reference, origin = BranchScales.of(Solution(self.extended, first["t"], first["y"], first["p"])), \
                 None, None
         secant = scales.scaled(point_vector(last.y, last.p) - point_vector(before.y, before.p))
-        before_point = self.analyse(before, secant, scales)
-        current = self.analyse(last, secant, scales)
+        # as they were analysed: the last point is an accepted one; the point before it may be
+        # the first point or a located special point (variational_steps)
+        accepted = before_row["type"] == "" and int(before_row["point"]) != 0
+        before_point = self.analyse(before, secant, scales,
+                                    steps=self.settings.detection_steps if accepted else self.settings.variational_steps)
+        current = self.analyse(last, secant, scales, steps=self.settings.detection_steps)
         before_point.ds, current.ds = float(before_row["ds"] or 0.0), float(last_row["ds"])
         for point, row in ((before_point, before_row), (current, last_row)):
             point.solution.niter = int(row.get("niter", 0) or 0)  # as the corrector reported it
@@ -367,10 +373,10 @@ class Continuation:
         tol = point.tol if np.isfinite(point.tol) else s.tol
         return next_tolerance(tol, point.error, s.accuracy, s.tol) if np.isfinite(point.error) else tol
 
-    def _accurate(self, new: Point, origin: Point, ds: float, scales: BranchScales) -> Point:
+    def _accurate(self, new: Point, origin: Point, ds: float, scales: BranchScales, steps: int) -> Point:
         """``new`` (the corrector at ``ds`` along ``origin``'s tangent) with adapt_tol: with its
         estimated error, corrected again at a tighter tolerance where that exceeds the accuracy
-        (and re-analysed)."""
+        (and re-analysed with ``steps`` Runge-Kutta steps, as ``new`` was)."""
         s = self.settings
         if not s.adapt_tol:
             return new
@@ -378,7 +384,7 @@ class Continuation:
         solution, tol, error = meet_accuracy(problem, new.solution, new.tol, scales, s.accuracy, s.max_nodes)
         if solution is not new.solution:
             solution.problem = self.extended
-            refined = self.analyse(solution, new.tangent, scales)
+            refined = self.analyse(solution, new.tangent, scales, steps=steps)
             refined.ds, refined.type, refined.label = new.ds, new.type, new.label
             new = refined
         new.tol, new.error = tol, error
@@ -395,7 +401,7 @@ class Continuation:
                            previous=previous)
         if not solution.converged:
             return None, solution.failure
-        new = self.analyse(solution, current.tangent, scales)
+        new = self.analyse(solution, current.tangent, scales, steps=s.detection_steps)
         new.tol = tol
         if switched and current.type == "EP" and current.ds == 0.0:
             # the first step of a switched branch starts along the kernel direction transverse to
@@ -403,7 +409,7 @@ class Continuation:
             # transcritical point the new tangent leans along the parent's, by an angle set by
             # second derivatives): the corrector on the hyperplane across that direction lands
             # on the new branch, and the turn and offset checks start from its own tangent
-            return self._accurate(new, current, ds, scales), ""
+            return self._accurate(new, current, ds, scales, s.detection_steps), ""
         turn = np.arccos(np.clip(new.tangent @ current.tangent, -1.0, 1.0))
         if turn > s.max_turn:
             return None, f"the tangent turns by {turn:.3g} rad > max_turn = {s.max_turn:g} in one step"
@@ -416,7 +422,7 @@ class Continuation:
             if distance > TRIVIAL_FACTOR * s.tol:
                 return None, (f"the corrector left the trivial branch (distance {distance:.3g} > "
                               f"{TRIVIAL_FACTOR * s.tol:.3g})")
-        return self._accurate(new, current, ds, scales), ""
+        return self._accurate(new, current, ds, scales, s.detection_steps), ""
 
     def _detectors(self) -> list:
         s = self.settings

@@ -16,6 +16,12 @@ from rodbvp.bvp.solve import DEFAULT_MAX_NODES, Solution
 
 #: Variational steps per point along a branch (see ContinuationSettings.variational_steps).
 CONTINUATION_VARIATIONAL_STEPS = 1500
+#: Variational steps at the accepted points of a branch (ContinuationSettings.detection_steps):
+#: a third of CONTINUATION_VARIATIONAL_STEPS.  The Runge-Kutta error falls like steps^-4, and at
+#: this count the shooting matrices were within 6e-7 relative of converged ones on the buckled
+#: elastica at P L^2/B = 70, within 5e-10 on Greenhill rods and helices (against 7e-9 and
+#: 3e-12 at 1500 steps; 12000-step references).
+CONTINUATION_DETECTION_STEPS = CONTINUATION_VARIATIONAL_STEPS // 3
 #: The name of the self-contact event (``contact_thickness``).
 CONTACT_EVENT = "contact"
 
@@ -73,6 +79,10 @@ class ContinuationSettings:
     #: linearised-problem default: the tests only need its sign and smoothness, and the
     #: located points keep ~1e-10 relative accuracy)
     variational_steps: int = CONTINUATION_VARIATIONAL_STEPS
+    #: Runge-Kutta steps at the accepted points of a branch: their test functions only bracket
+    #: special points (by their signs and dips), their tangents and variational solutions are
+    #: predictors; the first point, the located points and switching use variational_steps
+    detection_steps: int = CONTINUATION_DETECTION_STEPS
     #: user events: name -> scalar measure of a solution; zeros are labelled UZ
     events: Mapping[str, Callable[[Solution], float]] = field(default_factory=dict)
     #: names of user events whose located zero ends the branch (e.g. a self-contact,
@@ -97,7 +107,7 @@ class ContinuationSettings:
         if not self.ds_min <= self.ds <= self.ds_max:
             raise SettingsError(f"step sizes must satisfy ds_min <= ds <= ds_max, got ds_min = {self.ds_min}, "
                                 f"ds = {self.ds}, ds_max = {self.ds_max}")
-        for name in ("max_steps", "max_nodes", "easy_iterations", "variational_steps"):
+        for name in ("max_steps", "max_nodes", "easy_iterations", "variational_steps", "detection_steps"):
             value = getattr(self, name)
             if not isinstance(value, int) or isinstance(value, bool) or value < (0 if name == "easy_iterations" else 1):
                 raise SettingsError(f"{name} must be a whole number >= {0 if name == 'easy_iterations' else 1}, "
