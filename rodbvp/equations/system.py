@@ -122,7 +122,7 @@ class RodEquations:
 
     def kernel_arguments(self, energy: EnergyValues = None) -> KernelArgs:
         """The compiled kernels' arguments at the energy values ``energy``."""
-        if energy is None:
+        if energy is None or (isinstance(energy, Mapping) and not energy):  # the model's own values
             return self.kernel_args
         values = self.energy_values(energy)
         if np.array_equal(values, self.energy.linear_values):
