@@ -20,7 +20,7 @@ CONTINUATION_VARIATIONAL_STEPS = 1500
 #: a third of CONTINUATION_VARIATIONAL_STEPS.  The Runge-Kutta error falls like steps^-4, and at
 #: this count the shooting matrices were within 6e-7 relative of converged ones on the buckled
 #: elastica at P L^2/B = 70, within 5e-10 on Greenhill rods and helices (against 7e-9 and
-#: 3e-12 at 1500 steps; 12000-step references).
+#: 6e-12 at 1500 steps; 12000-step references).
 CONTINUATION_DETECTION_STEPS = CONTINUATION_VARIATIONAL_STEPS // 3
 #: The name of the self-contact event (``contact_thickness``).
 CONTACT_EVENT = "contact"
