@@ -19,10 +19,11 @@ step that cannot decrease a residual at round-off.  Here:
 * the Jacobian is factorised once and reused (a chord iteration) while each correction is at
   most CHORD_RATE times the previous one; it is refactorised where the contraction is slower,
   and where a correction would not be smaller than the last (a stale Jacobian);
-* Newton ends at the round-off floor: when a correction no longer decreases and the last one
-  was within FLOOR_MARGIN of the correction that round-off in the residual alone causes
-  (:func:`_roundoff_correction`, one more back substitution per factorisation).  Below that
-  level a slow contraction is noise, not a stale Jacobian, and costs no factorisation.
+* Newton ends at the round-off floor: once it has applied a correction within FLOOR_MARGIN of
+  the correction that round-off in the residual alone causes (:func:`_roundoff_correction`,
+  one more back substitution per factorisation) -- the next would be round-off itself, and
+  a slow contraction there is noise, not a stale Jacobian -- or when a correction no longer
+  decreases and the last one was within that margin.
   Corrections are measured as max |dy| / (1 + |y|) over the states and the unknown
   parameters, solve_bvp's own relative scale.  A correction that grows right after a
   factorisation above that level ends the iteration short of the floor, and the result says so.
@@ -357,11 +358,9 @@ def newton_on_mesh(problem: BoundaryValueProblem, t: np.ndarray, y: np.ndarray, 
         state = system.evaluate(y, p)
         slow = size > CHORD_RATE * previous
         previous, fresh = size, False
-        if size <= ROUNDOFF:  # smaller than one rounding of every value
+        if size <= FLOOR_MARGIN * floor or size <= ROUNDOFF:  # at the floor: what follows is round-off
             break
         if slow:
-            if size <= FLOOR_MARGIN * floor:  # a slow contraction within round-off is noise: the floor
-                break
             lu = None
     return MeshNewtonResult(system, y, p, state, iterations, factorizations,
                             previous, singular, not singular and previous <= FLOOR_MARGIN * floor)
