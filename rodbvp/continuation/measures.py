@@ -51,16 +51,18 @@ def displacement(solution: Solution, problem: BoundaryValueProblem) -> float:
     """The largest distance of the centreline from the trivial solution's at the same
     parameters (in length units; NaN where the problem knows no trivial branch or the layout
     reconstructs no centreline): the geometric amplitude of a deformed helix, ring or rod."""
-    from rodbvp.bvp.shape import centreline
+    from rodbvp.bvp.shape import centreline, positions
 
     if problem.trivial is None:
         return float("nan")
     t = np.linspace(T_START, T_END, AMPLITUDE_POINTS)
     trivial = problem.trivial(solution.parameters)
-    reference = Solution(solution.problem, t, trivial.states(t),
-                         np.array([trivial.unknowns.get(n, p) for n, p in zip(solution.problem.unknowns, solution.p)]))
+    extended = solution.problem
+    unknowns = np.array([trivial.unknowns.get(n, p) for n, p in zip(extended.unknowns, solution.p)])
+    held = dict(zip(extended.parameter_names, extended.full_parameters(unknowns)))  # the trivial state's
     try:
-        return float(np.linalg.norm(centreline(solution, t) - centreline(reference, t), axis=0).max())
+        reference = positions(extended, trivial.states(t), held["L"] * t, held["nu"])
+        return float(np.linalg.norm(centreline(solution, t) - reference, axis=0).max())
     except ValueError:
         return float("nan")
 
