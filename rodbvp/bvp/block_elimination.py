@@ -238,10 +238,10 @@ def block_lu(D0: np.ndarray, D1: np.ndarray, P: np.ndarray, Ba: np.ndarray, Bb: 
     (m - 1, n, k)) and end-condition blocks Ba, Bb, Bp (shapes (n + k, n), (n + k, n),
     (n + k, k)).  Raises :class:`SingularJacobianError` where no pivot is nonzero."""
     intervals, n, k = P.shape
-    expected = {"D0": (intervals, n, n), "D1": (intervals, n, n), "Ba": (n + k, n), "Bb": (n + k, n), "Bp": (n + k, k)}
-    for name, block in (("D0", D0), ("D1", D1), ("Ba", Ba), ("Bb", Bb), ("Bp", Bp)):
-        if block.shape != expected[name]:
-            raise ValueError(f"block {name} needs shape {expected[name]} (from P's {P.shape}), got {block.shape}")
+    for name, block, shape in (("D0", D0, (intervals, n, n)), ("D1", D1, (intervals, n, n)), ("Ba", Ba, (n + k, n)),
+                               ("Bb", Bb, (n + k, n)), ("Bp", Bp, (n + k, k))):
+        if block.shape != shape:
+            raise ValueError(f"block {name} needs shape {shape} (from P's {P.shape}), got {block.shape}")
     if intervals < 1:
         raise ValueError("a collocation Jacobian needs at least one interval (two nodes)")
     *factors, singular = _factor(D0, D1, P, Ba, Bb, Bp)

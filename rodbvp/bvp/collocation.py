@@ -315,7 +315,9 @@ def _roundoff_correction(lu: BlockLU, jac: CollocationJacobian, y: np.ndarray, p
     """The relative size of the Newton correction that round-off in the residual alone causes:
     J^-1 applied to eps |J| |x| (the componentwise scale of the residual's terms, as in Oettli
     and Prager's backward error) with pseudo-random signs (:func:`_roundoff_residual`)."""
-    noise = _roundoff_residual(*jac.blocks, y, p, NOISE_SEED)
+    # contiguous whatever the iterate's order (an updated iterate is Fortran-ordered): one
+    # compiled specialisation, not two at every cold start
+    noise = _roundoff_residual(*jac.blocks, np.ascontiguousarray(y), p, NOISE_SEED)
     return _relative_size(lu.solve(noise), y, p)
 
 

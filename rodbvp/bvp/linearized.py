@@ -129,8 +129,9 @@ class Linearization:
         perturbation ``direction`` = (delta y(-1/2), delta p), on mesh t (n, len(t))."""
         if self.history is None:
             raise ValueError("linearize(..., record=True) is needed for perturbation()")
-        # cubic interpolation keeps the error (~h^4, 4e-15 at DEFAULT_STEPS) below every
-        # collocation tolerance; linear interpolation (~h^2) would not
+        # cubic interpolation errs like the Runge-Kutta solution it interpolates (~h^4 |X''''|,
+        # h^4 = 4e-15 at DEFAULT_STEPS, 2e-11 at the continuation's 500 detection steps);
+        # linear interpolation (~h^2) would add more than either
         step = (self.t[-1] - self.t[0]) / (self.t.size - 1)
         return _local_cubic(self.history, np.ascontiguousarray(direction, dtype=float), float(self.t[0]), step,
                             np.ascontiguousarray(t, dtype=float))

@@ -171,7 +171,6 @@ def _core_point(core, nu, exps, coefs, ccoef, quad, want_jac, work, f, J, pcoefs
     return energy, T, W
 
 
-
 @njit(cache=True, error_model="numpy")
 def core_point_with_jacobian(core, nu, exps, coefs, ccoef, quad, work, f, J, pcoefs, pquad):
     """:func:`_core_point` with its Jacobian as a compiled function of its own.  Kernels that
@@ -186,6 +185,7 @@ def core_point_values(core, nu, exps, coefs, ccoef, quad, work, f, J, pcoefs, pq
     """:func:`_core_point` without its Jacobian as a compiled function of its own (for the
     kernels of observables and residuals, as :func:`core_point_with_jacobian`)."""
     return _core_point(core, nu, exps, coefs, ccoef, quad, None, work, f, J, pcoefs, pquad)
+
 
 @njit(cache=True, error_model="numpy")
 def _workspace(n_inputs):
