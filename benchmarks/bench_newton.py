@@ -7,7 +7,10 @@ tolerance (100 eps, ``max_nodes`` = the mesh) and by :func:`rodbvp.bvp.collocati
 Prints the times (median of REPEAT), the ratio, the factorisations Newton needed and how far
 apart the two results are; then, for the converged Jacobian of each case, one factorisation
 and one solve by SuperLU as solve_bvp calls it (``splu``, COLAMD order) against the structured
-elimination (:mod:`rodbvp.bvp.block_elimination`), with both solutions' backward errors.
+elimination (:mod:`rodbvp.bvp.block_elimination`), with both solutions' backward errors; and
+the solution's cubic Hermite interpolant built and evaluated (values and slopes at the 2000
+midpoints of the fine check grid) by scipy's ``CubicHermiteSpline`` and by
+:class:`rodbvp.bvp.hermite.HermiteInterpolant`.
 
     python benchmarks/bench_newton.py
 """
@@ -19,10 +22,13 @@ import time
 
 import numpy as np
 from scipy.integrate import solve_bvp
+from scipy.interpolate import CubicHermiteSpline
 from scipy.sparse.linalg import splu
 
 from rodbvp.bvp.collocation import CollocationSystem, newton_on_mesh
-from rodbvp.bvp.solve import SOLVE_BVP_ROUNDOFF_TOL, solve
+from rodbvp.bvp.hermite import HermiteInterpolant
+from rodbvp.bvp.problem import T_END, T_START
+from rodbvp.bvp.solve import CHECK_POINTS, SOLVE_BVP_ROUNDOFF_TOL, solve
 from rodbvp.exact.helix import Helix
 from rodbvp.problems.helix_problems import clamped_helix
 from rodbvp.problems.straight_rod import elastica_load, elastica_pinned, greenhill
@@ -66,6 +72,7 @@ def main() -> None:
               f"Newton {newton_time * 1e3:.1f} ms ({result.factorizations} factorisation(s), "
               f"{result.iterations} iterations): ratio {scipy_time / newton_time:.1f}; results {apart:.1e} apart")
         factorisations(result.system, result)
+        interpolants(solution.t, solution.y, problem.fun(solution.t, solution.y, solution.p))
 
 
 def backward_error(matrix, x, b) -> float:
@@ -86,6 +93,20 @@ def factorisations(system: CollocationSystem, result) -> None:
           f"block elimination {block_time * 1e3:.2f} ms (ratio {superlu_time / block_time:.1f}); solve "
           f"{solve_superlu * 1e3:.3f} / {solve_block * 1e3:.3f} ms; backward errors "
           f"{backward_error(matrix, x_superlu, b):.1e} / {backward_error(matrix, x_block, b):.1e}")
+
+
+def interpolants(t: np.ndarray, y: np.ndarray, slopes: np.ndarray) -> None:
+    grid = np.linspace(T_START, T_END, CHECK_POINTS)
+    mid = 0.5 * (grid[1:] + grid[:-1])
+    scipy_build, spline = timed(lambda: CubicHermiteSpline(t, y, slopes, axis=1))
+    own_build, own = timed(lambda: HermiteInterpolant(t, y, slopes))
+    scipy_eval, (values, derivatives) = timed(lambda: (spline(mid), spline(mid, 1)))
+    own_eval, (own_values, own_derivatives) = timed(lambda: own.with_derivatives(mid))
+    apart = max(np.abs(own_values - values).max() / (1 + np.abs(values).max()),
+                np.abs(own_derivatives - derivatives).max() / (1 + np.abs(derivatives).max()))
+    print(f"    Hermite interpolant, {y.shape[0]} states: build CubicHermiteSpline {scipy_build * 1e6:.0f} us, "
+          f"HermiteInterpolant {own_build * 1e6:.0f} us; values and slopes at {mid.size} points "
+          f"{scipy_eval * 1e6:.0f} / {own_eval * 1e6:.0f} us (ratio {scipy_eval / own_eval:.1f}); {apart:.1e} apart")
 
 
 if __name__ == "__main__":

@@ -40,10 +40,10 @@ from functools import cached_property
 
 import numpy as np
 from numba import njit
-from scipy.interpolate import CubicHermiteSpline
 from scipy.sparse import csc_matrix
 
 from rodbvp.bvp.block_elimination import BlockLU, SingularJacobianError, block_lu
+from rodbvp.bvp.hermite import HermiteInterpolant
 from rodbvp.bvp.problem import BoundaryValueProblem
 
 #: A chord iteration keeps its factorisation while every correction is at most this fraction
@@ -241,14 +241,15 @@ class CollocationSystem:
         """solve_bvp's RMS relative residual of the cubic Hermite solution on each interval
         (five-point Lobatto quadrature of |y' - f|^2 / (1 + |f|)^2; the midpoint residual is
         1.5 col_res / h)."""
-        spline = CubicHermiteSpline(self.t, y, state.f, axis=1)
+        spline = HermiteInterpolant(self.t, y, state.f)
         offset = LOBATTO_OFFSET * self.h
         middle = 1.5 * state.col_res / self.h / (1.0 + np.abs(state.f_mid))
         total = LOBATTO_WEIGHTS[0] * np.sum(middle ** 2, axis=0)
         for side in (offset, -offset):
             ts = self.t_mid + side
-            fs = self.problem.fun(ts, spline(ts), p)
-            r = (spline(ts, 1) - fs) / (1.0 + np.abs(fs))
+            ys, slopes = spline.with_derivatives(ts)
+            fs = self.problem.fun(ts, ys, p)
+            r = (slopes - fs) / (1.0 + np.abs(fs))
             total += LOBATTO_WEIGHTS[1] * np.sum(r ** 2, axis=0)
         return np.sqrt(0.5 * total)
 
@@ -381,4 +382,4 @@ def refined_mesh(t: np.ndarray, rms_residuals: np.ndarray, tol: float) -> np.nda
 def interpolated(t: np.ndarray, result: MeshNewtonResult, mesh: np.ndarray) -> np.ndarray:
     """The states of ``result`` (on the mesh t) on another mesh, by its cubic Hermite
     interpolant (the collocation solution itself)."""
-    return CubicHermiteSpline(t, result.y, result.state.f, axis=1)(mesh)
+    return HermiteInterpolant(t, result.y, result.state.f)(mesh)

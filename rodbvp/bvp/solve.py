@@ -14,9 +14,9 @@ from dataclasses import dataclass, field
 
 import numpy as np
 from scipy.integrate import simpson, solve_bvp
-from scipy.interpolate import CubicHermiteSpline
 
 from rodbvp.bvp.collocation import interpolated, newton_on_mesh, refined_mesh
+from rodbvp.bvp.hermite import HermiteInterpolant
 from rodbvp.bvp.problem import T_END, T_START, BoundaryValueProblem
 
 #: Default collocation tolerance handed to solve_bvp (its relative residual).
@@ -75,14 +75,19 @@ class Solution:
             self.failure = (f"{self.problem.name}: the states left the domain of the equations "
                             "(non-finite values, e.g. |F| = 0 in the cylindrical formulation)")
             dydt = np.nan_to_num(dydt)
-        self._spline = CubicHermiteSpline(self.t, self.y, dydt, axis=1)
+        self._interpolant = HermiteInterpolant(self.t, self.y, dydt)
+        self._check_states: np.ndarray | None = None
         self._check_observables: dict[str, np.ndarray] | None = None
         self._loads: dict[str, float] | None = None
 
     # -- evaluation ------------------------------------------------------------
     def __call__(self, t: np.ndarray) -> np.ndarray:
         """States at t in [-1/2, 1/2] (the solution as a callable)."""
-        return self._spline(np.asarray(t, dtype=float))
+        return self._interpolant(t)
+
+    def with_derivatives(self, t: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """(states, their t-derivatives) at t (the interpolant's, not the right-hand side's)."""
+        return self._interpolant.with_derivatives(t)
 
     def at_arclength(self, s: np.ndarray) -> np.ndarray:
         """States at arclength s in [-L/2, L/2]."""
@@ -102,12 +107,18 @@ class Solution:
     def length(self) -> float:
         return self.parameters["L"]
 
+    def check_grid_states(self) -> np.ndarray:
+        """The states on the CHECK_POINTS grid, evaluated once (a Solution's states do not
+        change)."""
+        if self._check_states is None:
+            self._check_states = self(np.linspace(T_START, T_END, CHECK_POINTS))
+        return self._check_states
+
     def check_grid_observables(self) -> dict[str, np.ndarray]:
         """The observables on the CHECK_POINTS grid, evaluated once (for the checks and the
-        loads; a Solution's states do not change)."""
+        loads)."""
         if self._check_observables is None:
-            t = np.linspace(T_START, T_END, CHECK_POINTS)
-            self._check_observables = self.problem.observables(self(t), self.p)
+            self._check_observables = self.problem.observables(self.check_grid_states(), self.p)
         return self._check_observables
 
     @property
@@ -156,8 +167,7 @@ def check(solution: Solution, tol: float) -> dict[str, float]:
     problem = solution.problem
     t = np.linspace(T_START, T_END, CHECK_POINTS)
     mid = 0.5 * (t[1:] + t[:-1])
-    y = solution(mid)
-    dy = solution._spline(mid, 1)
+    y, dy = solution.with_derivatives(mid)
     f = problem.fun(mid, y, solution.p)
     ode = np.abs(dy - f) / (1.0 + np.abs(f))
     obs = solution.check_grid_observables()
@@ -172,7 +182,7 @@ def check(solution: Solution, tol: float) -> dict[str, float]:
     }
     layout = problem.equations.layout
     if layout.frame:
-        q = solution(t)[layout.rows("q0", "q1", "q2", "q3")]
+        q = solution.check_grid_states()[layout.rows("q0", "q1", "q2", "q3")]
         out["tangent_norm_error"] = float(np.abs((q ** 2).sum(axis=0) - 1.0).max())
     return out
 

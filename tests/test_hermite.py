@@ -1,0 +1,66 @@
+"""The compiled cubic Hermite interpolant against scipy's CubicHermiteSpline (solve_bvp's own
+continuous solution) and against cubics, which it reproduces exactly."""
+
+import numpy as np
+import pytest
+from scipy.interpolate import CubicHermiteSpline
+
+from rodbvp.bvp.hermite import HermiteInterpolant
+
+
+@pytest.fixture
+def nodes_and_data():
+    rng = np.random.default_rng(3)
+    t = np.sort(np.concatenate([[-0.5, 0.5], rng.uniform(-0.5, 0.5, 37)]))
+    return t, rng.normal(size=(4, t.size)), rng.normal(size=(4, t.size))
+
+
+@pytest.mark.parametrize("points", ["increasing", "shuffled", "outside"])
+def test_values_and_slopes_are_scipys(nodes_and_data, points):
+    t, y, slopes = nodes_and_data
+    x = np.linspace(-0.5, 0.5, 301)
+    if points == "shuffled":
+        x = np.random.default_rng(4).permutation(x)
+    elif points == "outside":  # scipy extrapolates with the end intervals' cubics
+        x = np.array([-0.52, -0.5, 0.5, 0.51, t[5], t[5] - 1e-3])
+    reference = CubicHermiteSpline(t, y, slopes, axis=1)
+    values, derivatives = HermiteInterpolant(t, y, slopes).with_derivatives(x)
+    scale = np.abs(reference(x)).max() + np.abs(reference(x, 1)).max()
+    assert np.abs(values - reference(x)).max() <= 1e-13 * scale
+    assert np.abs(derivatives - reference(x, 1)).max() <= 1e-13 * scale
+    assert np.array_equal(HermiteInterpolant(t, y, slopes)(x), values)
+
+
+def test_a_cubic_is_reproduced_with_its_slope():
+    t = np.array([-0.5, -0.2, 0.1, 0.5])
+    coefficients = np.array([[1.0, -2.0, 0.5, 3.0], [0.0, 1.0, 0.0, -4.0]])  # c0 + c1 x + c2 x^2 + c3 x^3
+
+    def cubic(x, derivative=0):
+        poly = [np.polynomial.Polynomial(c).deriv(derivative) for c in coefficients]
+        return np.array([p(x) for p in poly])
+
+    x = np.linspace(-0.5, 0.5, 41)
+    values, derivatives = HermiteInterpolant(t, cubic(t), cubic(t, 1)).with_derivatives(x)
+    assert np.abs(values - cubic(x)).max() < 1e-14
+    assert np.abs(derivatives - cubic(x, 1)).max() < 1e-13
+
+
+def test_shapes_follow_the_points(nodes_and_data):
+    t, y, slopes = nodes_and_data
+    interpolant = HermiteInterpolant(t, y, slopes)
+    assert interpolant(0.1).shape == (4,)
+    assert interpolant(np.zeros((2, 3))).shape == (4, 2, 3)
+    assert np.allclose(interpolant(t), y, rtol=0, atol=1e-15)
+
+
+@pytest.mark.parametrize("bad", ["short", "unsorted", "mismatch"])
+def test_bad_nodes_are_refused(nodes_and_data, bad):
+    t, y, slopes = nodes_and_data
+    if bad == "short":
+        t, y, slopes = t[:1], y[:, :1], slopes[:, :1]
+    elif bad == "unsorted":
+        t = t[::-1]
+    else:
+        slopes = slopes[:, :-1]
+    with pytest.raises(ValueError):
+        HermiteInterpolant(t, y, slopes)
