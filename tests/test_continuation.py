@@ -3,6 +3,7 @@ continuation (the formulas only check the answers)."""
 
 import numpy as np
 import pytest
+from scipy.special import ellipk
 
 from rodbvp.cli import main
 from rodbvp.continuation import (
@@ -129,6 +130,37 @@ def test_user_event_is_located(tmp_path):
     assert len(events) == 1
     assert events[0].parameter == pytest.approx(elastica_load(1.0), rel=1e-9)
     assert "UZ" in set(read_special_points(tmp_path)["type"])
+
+
+def test_end_point_lies_on_the_bound_and_on_the_branch():
+    """The EP at a bound is the solution at the bound itself (to round-off in the parameter), and
+    a point of the buckled elastica: sqrt(P) L = 2 K(m), m = sin^2(theta0 / 2) (Love, sec. 263)."""
+    problem, guess = elastica_pinned(12.0, amplitude=0.8, nodes=101)
+    rotation = problem.equations.layout.row("psi")
+    bound = 10.6
+    engine = Continuation(problem, "P", ContinuationSettings(ds=0.7, ds_max=2.0, max_steps=15, bounds=(bound, 40.0)))
+    branch = engine.run(engine.start_point(guess), direction=-1.0)
+    end = branch.points[-1]
+    assert end.type == "EP"
+    assert abs(end.parameter - bound) <= 1e-14 * bound
+    theta0 = abs(end.solution(np.array([-0.5]))[rotation, 0])
+    assert 2 * ellipk(np.sin(0.5 * theta0) ** 2) == pytest.approx(np.sqrt(bound), rel=1e-7)
+
+
+def test_end_point_where_the_parameter_is_no_coordinate_is_located_along_the_segment(monkeypatch):
+    """Where the corrector with the parameter held at the bound fails (a fold there), the EP is
+    the root of parameter - bound along the segment instead."""
+    from rodbvp.continuation.segment import Segment
+
+    def fold_at_the_bound(self, value):
+        raise RuntimeError("singular: a fold at the bound")
+
+    monkeypatch.setattr(Segment, "at_parameter", fold_at_the_bound)
+    problem, guess = elastica_pinned(12.0, amplitude=0.8, nodes=101)
+    engine = Continuation(problem, "P", ContinuationSettings(ds=0.7, ds_max=2.0, max_steps=15, bounds=(10.6, 40.0)))
+    branch = engine.run(engine.start_point(guess), direction=-1.0)
+    assert branch.points[-1].type == "EP"
+    assert branch.points[-1].parameter == pytest.approx(10.6, rel=1e-9)
 
 
 def test_branch_is_a_data_frame_like_its_table(tmp_path):

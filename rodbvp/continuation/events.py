@@ -10,7 +10,8 @@ Each detector has a ``kind`` (AUTO's type), ``crossed(before, previous, new)`` a
   kernel of dimension two (the isotropic straight rod, the ring), where no determinant
   changes sign; located as the minimum of sigma_min.
 * :class:`UserEvent` (UZ): a user measure changes sign.
-* :class:`Bound` (EP): the parameter reaches a bound or the edge of the problem's domain.
+* :class:`Bound` (EP): the parameter reaches a bound or the edge of the problem's domain;
+  located by one corrector with the parameter held at the edge.
 
 **No label without proof.**  A sign change is not yet a branch point: the bordered matrix's
 determinant also changes sign where the tangent's orientation flips or the corrector crossed
@@ -213,8 +214,17 @@ class Bound:
         return self.edge(previous, new) is not None
 
     def locate(self, segment: Segment, before: Point | None, previous: Point, new: Point) -> list[Finding]:
+        """The point at the edge itself, by one corrector with the parameter held there; where
+        that fails (a fold at the edge: the parameter is no coordinate), the root of
+        parameter - edge along the segment."""
         value = self.edge(previous, new)
-        return [_root(self.kind, segment, previous, new, lambda pt: pt.parameter - value)]
+        try:
+            point = segment.at_parameter(value)
+        except RuntimeError:
+            return [_root(self.kind, segment, previous, new, lambda pt: pt.parameter - value)]
+        return [Finding(point, SpecialPoint(self.kind, None, point.parameter, status=LOCATED,
+                                            bracket=(previous.parameter, new.parameter),
+                                            test=point.parameter - value))]
 
 
 def user_events(events: dict[str, Callable[[Solution], float]]) -> list[UserEvent]:

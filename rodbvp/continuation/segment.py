@@ -109,6 +109,28 @@ class Segment:
             self._cache[delta] = point
         return self._cache[delta]
 
+    def at_parameter(self, value: float) -> Point:
+        """The point of the segment at which the continuation parameter is ``value`` (between the
+        end points' values), analysed in full: one corrector on the frozen mesh with the
+        arclength condition replaced by lambda = value, from the predictor at the delta where the
+        secant of the segment reaches ``value``.  RuntimeError when it fails (lambda is no
+        coordinate of the branch there: a fold next to ``value``)."""
+        origin, end = self.origin, self.end
+        delta = self.length * (value - origin.parameter) / (end.parameter - origin.parameter)
+        # the arclength condition w . (u - u_origin) = ds with w = e_lambda: lambda = value
+        parameter_axis = np.zeros(origin.u.size)
+        parameter_axis[-1] = 1.0
+        problem = ArclengthProblem(self.extended, origin.u, parameter_axis, value - origin.parameter)
+        solution = solve(problem, self.predicted(delta), tol=self.tol, fixed_mesh=True, roundoff=True)
+        solution.problem = self.extended
+        if not solution.converged:
+            raise RuntimeError(solution.failure)
+        point = analyse(solution, self.scales, self.settings.variational_steps, origin.tangent,
+                        events=self.settings.event_measures)
+        point.tol = self.tol
+        point.ds = self.offset_of(point)
+        return point
+
     def located(self, delta: float) -> Point:
         """The point at ``delta`` analysed in full (with its variational solution, as an accepted
         point has it: a located special point is a point of the branch)."""
