@@ -50,18 +50,26 @@ OBSERVABLES = (
 
 
 @njit(cache=True, error_model="numpy", inline="always")
-def _solve3(G, v, out):
-    """out = G^{-1} v for a 3x3 G by Cramer's rule (G is checked invertible upstream)."""
+def _inverse3(G):
+    """G^{-1} of a 3x3 G by its adjugate, row by row as a 9-tuple (G is checked invertible
+    upstream): computed once per point, for u and for every forward-mode column of du."""
     a, b, c = G[0, 0], G[0, 1], G[0, 2]
     d, e, f = G[1, 0], G[1, 1], G[1, 2]
     g, h, i = G[2, 0], G[2, 1], G[2, 2]
     A = e * i - f * h
     B = -(d * i - f * g)
     C = d * h - e * g
-    det = a * A + b * B + c * C
-    out[0] = (A * v[0] + (c * h - b * i) * v[1] + (b * f - c * e) * v[2]) / det
-    out[1] = (B * v[0] + (a * i - c * g) * v[1] + (c * d - a * f) * v[2]) / det
-    out[2] = (C * v[0] + (b * g - a * h) * v[1] + (a * e - b * d) * v[2]) / det
+    r = 1.0 / (a * A + b * B + c * C)
+    return (A * r, (c * h - b * i) * r, (b * f - c * e) * r,
+            B * r, (a * i - c * g) * r, (c * d - a * f) * r,
+            C * r, (b * g - a * h) * r, (a * e - b * d) * r)
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def _apply3(inverse, v, out):
+    """out = inverse v, the inverse as :func:`_inverse3` gives it."""
+    for row in range(3):
+        out[row] = inverse[3 * row] * v[0] + inverse[3 * row + 1] * v[1] + inverse[3 * row + 2] * v[2]
 
 
 @njit(cache=True, error_model="numpy", inline="always")
@@ -96,14 +104,16 @@ def _core_point(core, nu, exps, coefs, ccoef, quad, want_jac, work, f, J, pcoefs
      Sp, Gp, dGp, Ep) = work
     k1, k2, k3 = core[0], core[1], core[2]
     P1, P2 = core[3], core[4]
-    if exps is None or quad[0] != 0.0:  # exps is None: a quadratic energy, the else pruned
+    quadratic = exps is None or quad[0] != 0.0  # exps is None: a quadratic energy, the else pruned
+    if quadratic:
         energy = _quadratic_energy(k1, k2, k3, quad, S, G, dG, want_jac is not None)
     else:
         energy = evaluate_energy_into(k1, k2, k3, exps, coefs, ccoef, S, G, dG, want_jac is not None, powers,
                                       order)
     T = k2 * S[0] - k1 * S[1]
     v[0], v[1], v[2] = P1, P2, T
-    _solve3(G, v, u)
+    inverse = _inverse3(G)
+    _apply3(inverse, v, u)
     W = k1 * S[0] + k2 * S[1] + k3 * S[2] - energy - nu
     A = W + k3 * S[2]
     f[0], f[1], f[2] = u[0], u[1], u[2]
@@ -125,12 +135,13 @@ def _core_point(core, nu, exps, coefs, ccoef, quad, want_jac, work, f, J, pcoefs
         if x < N_INPUT:
             for i in range(3):
                 dS[i, x] = G[i, 0] * dk[0, x] + G[i, 1] * dk[1, x] + G[i, 2] * dk[2, x]
-            # -(dG . dk) u, and d(energy) = S . dk
+            # -(dG . dk) u (dG = 0 for a quadratic energy), and d(energy) = S . dk
             for i in range(3):
                 acc = 0.0
-                for j in range(3):
-                    for l in range(3):
-                        acc += dG[i, j, l] * dk[l, x] * u[j]
+                if not quadratic:
+                    for j in range(3):
+                        for l in range(3):
+                            acc += dG[i, j, l] * dk[l, x] * u[j]
                 tmp[i] = -acc
             denergy = S[0] * dk[0, x] + S[1] * dk[1, x] + S[2] * dk[2, x]
         else:
@@ -150,7 +161,7 @@ def _core_point(core, nu, exps, coefs, ccoef, quad, want_jac, work, f, J, pcoefs
         tmp[0] += dP[0, x]
         tmp[1] += dP[1, x]
         tmp[2] += dT[x]
-        _solve3(G, tmp, v)
+        _apply3(inverse, tmp, v)
         du[0, x], du[1, x], du[2, x] = v[0], v[1], v[2]
         # dW = d(kappa.S - F) - dnu
         dW[x] = (dk[0, x] * S[0] + dk[1, x] * S[1] + dk[2, x] * S[2]
