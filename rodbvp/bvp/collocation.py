@@ -71,6 +71,34 @@ LOBATTO_OFFSET = 0.5 * np.sqrt(3.0 / 7.0)
 LOBATTO_WEIGHTS = (32.0 / 45.0, 49.0 / 90.0)
 
 
+@njit(cache=True, error_model="numpy")
+def _midpoint_states(y, f, h):
+    """y_i+1/2 = (y_i + y_i+1) / 2 - h_i (f_i+1 - f_i) / 8 (n, m - 1)."""
+    n, m = y.shape
+    out = np.empty((n, m - 1))
+    for r in range(n):
+        for i in range(m - 1):
+            out[r, i] = 0.5 * (y[r, i] + y[r, i + 1]) - 0.125 * h[i] * (f[r, i + 1] - f[r, i])
+    return out
+
+
+@njit(cache=True, error_model="numpy")
+def _residual(y, f, f_mid, h, bc):
+    """(the residual vector: the intervals' y_i+1 - y_i - h_i (f_i + 4 f_i+1/2 + f_i+1) / 6 node
+    by node, then the end conditions bc; those interval residuals as (n, m - 1))."""
+    n, m = y.shape
+    col_res = np.empty((n, m - 1))
+    residual = np.empty(n * (m - 1) + bc.size)
+    for i in range(m - 1):
+        for r in range(n):
+            value = y[r, i + 1] - y[r, i] - h[i] / 6.0 * (f[r, i] + f[r, i + 1] + 4.0 * f_mid[r, i])
+            col_res[r, i] = value
+            residual[i * n + r] = value
+    for c in range(bc.size):
+        residual[n * (m - 1) + c] = bc[c]
+    return residual, col_res
+
+
 @njit(cache=True)
 def _jacobian_blocks(h, df_dy, df_dy_mid, df_dp, df_dp_mid):
     """The interval blocks of the collocation system's Jacobian: D0[i] = d res_i / d y_i,
@@ -217,12 +245,13 @@ class CollocationSystem:
 
     def evaluate(self, y: np.ndarray, p: np.ndarray) -> CollocationState:
         fun, h = self.problem.fun, self.h
+        y = np.ascontiguousarray(y)
         f = fun(self.t, y, p)
-        y_mid = 0.5 * (y[:, 1:] + y[:, :-1]) - 0.125 * h * (f[:, 1:] - f[:, :-1])
+        y_mid = _midpoint_states(y, f, h)
         f_mid = fun(self.t_mid, y_mid, p)
-        col_res = y[:, 1:] - y[:, :-1] - h / 6.0 * (f[:, :-1] + f[:, 1:] + 4.0 * f_mid)
         bc = self.problem.bc(y[:, 0], y[:, -1], p)
-        return CollocationState(np.concatenate([col_res.ravel(order="F"), bc]), y_mid, f, f_mid, col_res)
+        residual, col_res = _residual(y, f, f_mid, h, np.asarray(bc, dtype=float))
+        return CollocationState(residual, y_mid, f, f_mid, col_res)
 
     def jacobian(self, y: np.ndarray, p: np.ndarray, state: CollocationState) -> CollocationJacobian:
         df_dy, df_dp = self.problem.fun_jac(self.t, y, p)
@@ -277,8 +306,27 @@ class MeshNewtonResult:
 
 
 def _relative_size(step: np.ndarray, y: np.ndarray, p: np.ndarray) -> float:
-    values = np.concatenate([y.ravel(order="F"), p])
-    return float(np.max(np.abs(step) / (1.0 + np.abs(values)))) if step.size else 0.0
+    """max |step| / (1 + |(y, p)|) over the unknowns (y node by node, then p); NaN when the
+    step has a NaN."""
+    return float(_relative_size_kernel(step, np.ascontiguousarray(y), p))
+
+
+@njit(cache=True, error_model="numpy")
+def _relative_size_kernel(step, y, p):
+    n, m = y.shape
+    size = 0.0
+    for j in range(m):
+        for r in range(n):
+            ratio = abs(step[j * n + r]) / (1.0 + abs(y[r, j]))
+            if ratio != ratio:
+                return ratio
+            size = max(size, ratio)
+    for c in range(p.size):
+        ratio = abs(step[n * m + c]) / (1.0 + abs(p[c]))
+        if ratio != ratio:
+            return ratio
+        size = max(size, ratio)
+    return size
 
 
 @njit(cache=True)
