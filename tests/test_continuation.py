@@ -132,12 +132,13 @@ def test_user_event_is_located(tmp_path):
     assert "UZ" in set(read_special_points(tmp_path)["type"])
 
 
-def test_end_point_lies_on_the_bound_and_on_the_branch():
+@pytest.mark.parametrize("bound", [10.6, 9.875])
+def test_end_point_lies_on_the_bound_and_on_the_branch(bound):
     """The EP at a bound is the solution at the bound itself (to round-off in the parameter), and
-    a point of the buckled elastica: sqrt(P) L = 2 K(m), m = sin^2(theta0 / 2) (Love, sec. 263)."""
+    a point of the buckled elastica: sqrt(P) L = 2 K(m), m = sin^2(theta0 / 2) (Love, sec. 263);
+    9.875 lies next to the pitchfork at pi^2, where P is quadratic along the branch."""
     problem, guess = elastica_pinned(12.0, amplitude=0.8, nodes=101)
     rotation = problem.equations.layout.row("psi")
-    bound = 10.6
     engine = Continuation(problem, "P", ContinuationSettings(ds=0.7, ds_max=2.0, max_steps=15, bounds=(bound, 40.0)))
     branch = engine.run(engine.start_point(guess), direction=-1.0)
     end = branch.points[-1]

@@ -306,8 +306,10 @@ class MeshNewtonResult:
 
 
 def _relative_size(step: np.ndarray, y: np.ndarray, p: np.ndarray) -> float:
-    """max |step| / (1 + |(y, p)|) over the unknowns (y node by node, then p); NaN when the
-    step has a NaN."""
+    """max |step| / (1 + |(y, p)|) over the unknowns (y node by node, then p); NaN where any
+    ratio is NaN (a NaN in the step, y or p, or inf / inf)."""
+    if step.size != y.size + p.size:
+        raise ValueError(f"a step of {step.size} unknowns for {y.size} states and {p.size} parameters")
     return float(_relative_size_kernel(step, np.ascontiguousarray(y), p))
 
 

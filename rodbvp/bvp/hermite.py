@@ -4,15 +4,17 @@ solve_bvp's collocation (its ``sol`` is the same interpolant, built as a
 
 On the interval [t_i, t_i+1] of length h, at s = (x - t_i) / h,
 
-    y(x) = (1 + 2 s)(1 - s)^2 y_i + s (1 - s)^2 h y'_i + s^2 (3 - 2 s) y_i+1 + s^2 (s - 1) h y'_i+1,
+    y(x) = (1 + 2 s)(1 - s)^2 y_i + s (1 - s)^2 h y'_i
+           + s^2 (3 - 2 s) y_i+1 + s^2 (s - 1) h y'_i+1,
 
 and beyond the ends the first and last intervals' cubics go on (scipy's extrapolation).
 Values and slopes are evaluated in one compiled pass.  A solution is built and evaluated
 thousands of times along a branch (its checks on the fine grid, the variational solution's
 Runge-Kutta points, predictors), and scipy's general piecewise polynomial took about 15% of
-the straight Greenhill branch of ``benchmarks/bench_auto.py`` (cProfile).  ``python benchmarks/bench_newton.py`` measured 64-277 us to build a
-CubicHermiteSpline of 5-13 states and 185-299 us for its values and slopes at 2000 points,
-against 6-13 us and 62-67 us here, the results 6e-16 apart.
+the straight Greenhill branch of ``benchmarks/bench_auto.py`` (cProfile).
+``python benchmarks/bench_newton.py`` measured 64-277 us to build a CubicHermiteSpline of 5-13
+states and 167-327 us for its values and slopes at 2000 points, against 6-13 us and 50-80 us
+here, the results 6e-16 apart (three runs).
 """
 
 from __future__ import annotations
@@ -30,14 +32,16 @@ def _evaluate(t, y, slopes, x, values, derivatives, with_derivatives):
     i = 0
     for j in range(x.size):
         xj = x[j]
-        # the interval of xj: found by stepping on from the last one when x increases (the
-        # usual case, O(m + x.size) in all), by bisection otherwise
-        if xj < t[i]:
+        # the interval of xj: the last one or the next when x increases through the nodes (the
+        # usual case: O(m + x.size) in all), by bisection otherwise
+        if xj < t[i] or (i < last and xj >= t[i + 2]):
             i = np.searchsorted(t, xj, side="right") - 1
-        while i < last and xj >= t[i + 1]:
+        elif i < last and xj >= t[i + 1]:
             i += 1
         if i < 0:
             i = 0
+        elif i > last:
+            i = last
         h = t[i + 1] - t[i]
         s = (xj - t[i]) / h
         r = 1.0 - s
@@ -59,7 +63,9 @@ def _evaluate(t, y, slopes, x, values, derivatives, with_derivatives):
 
 class HermiteInterpolant:
     """The cubic Hermite interpolant through values ``y`` (n, m) with slopes ``slopes`` (n, m)
-    at the increasing nodes ``t`` (m,), m >= 2."""
+    at the increasing finite nodes ``t`` (m,), m >= 2.  The arrays are kept, not copied, when
+    they are contiguous floats: changing them later changes the interpolant (a Solution's
+    states never change)."""
 
     def __init__(self, t: np.ndarray, y: np.ndarray, slopes: np.ndarray) -> None:
         self.t = np.ascontiguousarray(t, dtype=float)
@@ -69,8 +75,8 @@ class HermiteInterpolant:
                 or self.slopes.shape != self.y.shape:
             raise ValueError(f"nodes {self.t.shape}, values {self.y.shape} and slopes {self.slopes.shape} "
                              "do not describe states (n, m) at m >= 2 nodes")
-        if not np.all(np.diff(self.t) > 0):
-            raise ValueError("the nodes of a Hermite interpolant must increase strictly")
+        if not (np.all(np.isfinite(self.t)) and np.all(np.diff(self.t) > 0)):
+            raise ValueError("the nodes of a Hermite interpolant must be finite and increase strictly")
 
     def _run(self, x, with_derivatives: bool) -> tuple[np.ndarray, np.ndarray, tuple[int, ...]]:
         x = np.asarray(x, dtype=float)

@@ -23,6 +23,7 @@ O(ds^2) error can leave for it (seen at the family III point of problem (a), s3 
 from __future__ import annotations
 
 import numpy as np
+from scipy.optimize import brentq
 
 from rodbvp.bvp.locate import lagrange_weights
 from rodbvp.bvp.problem import BoundaryValueProblem
@@ -76,22 +77,36 @@ class Segment:
                     self._mesh = refined.t
         return self._mesh
 
+    def _end_derivatives(self) -> tuple[np.ndarray, np.ndarray]:
+        """d u / d delta at the two ends: the tangents, scaled so that d(t0 . v)/d delta = 1."""
+        weights = self.scales.weights
+        turn = float(self.origin.tangent @ self.end.tangent)
+        return self.origin.tangent / weights, self.end.tangent / weights / turn
+
+    def _hermite_weights(self, delta: float) -> tuple[float, float, float, float]:
+        """The cubic Hermite basis at delta: the weights of (u_origin, its derivative times the
+        length, u_end, its derivative times the length)."""
+        x, span = delta / self.length, self.length
+        return 2 * x**3 - 3 * x**2 + 1, (x**3 - 2 * x**2 + x) * span, -2 * x**3 + 3 * x**2, (x**3 - x**2) * span
+
     def predicted(self, delta: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """(t, y, p) at ``delta`` on the frozen mesh: the cubic Hermite interpolant of the two end
         points, their derivatives in delta from their tangents."""
         t = self.mesh()
-        origin, end, weights = self.origin, self.end, self.scales.weights
+        origin, end = self.origin, self.end
         n = origin.solution.y.shape[0]
-        # d u / d delta at the ends: the tangents, scaled so that d(t0 . v)/d delta = 1
-        d0 = origin.tangent / weights
-        d1 = end.tangent / weights / float(origin.tangent @ end.tangent)
-        x = delta / self.length
-        h00, h10, h01, h11 = 2 * x**3 - 3 * x**2 + 1, x**3 - 2 * x**2 + x, -2 * x**3 + 3 * x**2, x**3 - x**2
-        span = self.length
-        y = (h00 * origin.solution(t) + h10 * span * origin.linearization.perturbation(d0, t)
-             + h01 * end.solution(t) + h11 * span * end.linearization.perturbation(d1, t))
-        p = (h00 * origin.solution.p + h10 * span * d0[n:] + h01 * end.solution.p + h11 * span * d1[n:])
+        d0, d1 = self._end_derivatives()
+        w00, w10, w01, w11 = self._hermite_weights(delta)
+        y = (w00 * origin.solution(t) + w10 * origin.linearization.perturbation(d0, t)
+             + w01 * end.solution(t) + w11 * end.linearization.perturbation(d1, t))
+        p = w00 * origin.solution.p + w10 * d0[n:] + w01 * end.solution.p + w11 * d1[n:]
         return t, y, p
+
+    def predicted_parameter(self, delta: float) -> float:
+        """The continuation parameter (the last unknown) of :meth:`predicted` at ``delta``."""
+        d0, d1 = self._end_derivatives()
+        w00, w10, w01, w11 = self._hermite_weights(delta)
+        return float(w00 * self.origin.parameter + w10 * d0[-1] + w01 * self.end.parameter + w11 * d1[-1])
 
     def at(self, delta: float) -> Point:
         """The analysed point at arclength ``delta`` (test functions only, no variational
@@ -110,25 +125,39 @@ class Segment:
         return self._cache[delta]
 
     def at_parameter(self, value: float) -> Point:
-        """The point of the segment at which the continuation parameter is ``value`` (between the
-        end points' values), analysed in full: one corrector on the frozen mesh with the
-        arclength condition replaced by lambda = value, from the predictor at the delta where the
-        secant of the segment reaches ``value``.  RuntimeError when it fails (lambda is no
+        """The point of the segment at which the continuation parameter is ``value`` (strictly
+        between the end points' values), analysed in full: one corrector on the frozen mesh along
+        the parameter's own axis (the arclength condition w_lambda (lambda - lambda_origin) =
+        w_lambda (value - lambda_origin), that is lambda = value), from the predictor at the delta
+        where its parameter is ``value`` (near a pitchfork lambda is quadratic along the
+        segment, and the secant's delta predicts another state).  RuntimeError when that
+        corrector does not reach round-off on the mesh or lands off the segment (lambda is no
         coordinate of the branch there: a fold next to ``value``)."""
         origin, end = self.origin, self.end
-        delta = self.length * (value - origin.parameter) / (end.parameter - origin.parameter)
-        # the arclength condition w . (u - u_origin) = ds with w = e_lambda: lambda = value
-        parameter_axis = np.zeros(origin.u.size)
-        parameter_axis[-1] = 1.0
-        problem = ArclengthProblem(self.extended, origin.u, parameter_axis, value - origin.parameter)
-        solution = solve(problem, self.predicted(delta), tol=self.tol, fixed_mesh=True, roundoff=True)
-        solution.problem = self.extended
-        if not solution.converged:
-            raise RuntimeError(solution.failure)
-        point = analyse(solution, self.scales, self.settings.variational_steps, origin.tangent,
-                        events=self.settings.event_measures)
-        point.tol = self.tol
+        if not (origin.parameter - value) * (end.parameter - value) < 0:
+            raise RuntimeError(f"{value:.12g} is not strictly between the segment's parameters "
+                               f"{origin.parameter:.12g} and {end.parameter:.12g}")
+        delta = brentq(lambda d: self.predicted_parameter(d) - value, 0.0, self.length, xtol=self.xtol)
+        axis = np.zeros(origin.u.size)
+        axis[-1] = 1.0
+        weight = float(self.scales.weights[-1])
+        solution = correct(self.extended, origin, axis, weight * (value - origin.parameter), self.scales,
+                           self.tol, self.settings.max_nodes, guess=self.predicted(delta))
+        if not solution.converged or solution.status != 0:
+            raise RuntimeError(solution.failure or f"the corrector at the bound ended short of round-off: "
+                                                   f"{solution.message}")
+        point = self._analysed(solution, 0.0)
         point.ds = self.offset_of(point)
+        if not 0.0 < point.ds <= self.length:
+            raise RuntimeError(f"the corrector at {value:.12g} landed off the segment (at {point.ds:.3g} of "
+                               f"its length {self.length:.3g})")
+        return point
+
+    def _analysed(self, solution: Solution, delta: float) -> Point:
+        """A point of the segment analysed in full, as an accepted point is."""
+        point = analyse(solution, self.scales, self.settings.variational_steps, self.origin.tangent,
+                        events=self.settings.event_measures)
+        point.ds, point.tol = float(delta), self.tol
         return point
 
     def located(self, delta: float) -> Point:
@@ -137,10 +166,7 @@ class Segment:
         trial = self.at(delta)
         if trial.linearization is not None and trial.linearization.history is not None:
             return trial
-        point = analyse(trial.solution, self.scales, self.settings.variational_steps, self.origin.tangent,
-                        events=self.settings.event_measures)
-        point.ds, point.tol = float(delta), self.tol
-        return point
+        return self._analysed(trial.solution, delta)
 
     def interpolated(self, deltas: np.ndarray, delta: float) -> Point:
         """The point at ``delta`` interpolated (polynomially in delta) from the correctors at
@@ -152,10 +178,7 @@ class Segment:
         p = sum(w * pt.solution.p for w, pt in zip(weights, points))
         solution = Solution(self.extended, points[0].solution.t, y, p, message="interpolated on the segment")
         solution.diagnostics = check(solution, self.tol)
-        point = analyse(solution, self.scales, self.settings.variational_steps, self.origin.tangent,
-                        events=self.settings.event_measures)
-        point.ds, point.tol = float(delta), self.tol
-        return point
+        return self._analysed(solution, delta)
 
     def offset_of(self, point: Point) -> float:
         """Arclength of a point from the origin along the origin's tangent."""
