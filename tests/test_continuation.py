@@ -164,6 +164,36 @@ def test_end_point_where_the_parameter_is_no_coordinate_is_located_along_the_seg
     assert branch.points[-1].parameter == pytest.approx(10.6, rel=1e-9)
 
 
+class _FlippedSingularVectors:
+    """numpy, except that its SVD returns (-U, S, -V^T): as valid a decomposition as LAPACK's."""
+
+    def __getattr__(self, name):
+        return getattr(np, name)
+
+    class linalg:
+        @staticmethod
+        def svd(a, full_matrices=True):
+            u, sigma, vt = np.linalg.svd(a, full_matrices=full_matrices)
+            return -u, sigma, -vt
+
+
+def test_bifurcation_direction_does_not_depend_on_the_sign_of_the_singular_vectors(monkeypatch):
+    """Sense +1 is one direction whatever sign the SVD gives its singular vectors (LAPACK's
+    flips with round-off)."""
+    from rodbvp.continuation import switching
+
+    problem, guess = elastica_pinned(1.0, nodes=101)
+    engine = Continuation(problem, "P", ContinuationSettings(ds=2.0, ds_max=4.0, max_steps=8, bounds=(0.0, 12.0)))
+    branch = engine.run(engine.start_point(guess))
+    bp = branch.of_type("BP")[0]
+    tangent = switching.branch_tangent(branch, bp)
+    direction = switching.bifurcation_direction(bp, tangent, branch.scales, 1)
+    assert np.linalg.norm(direction) == pytest.approx(1.0, abs=1e-12) and abs(direction @ tangent) < 1e-8
+    monkeypatch.setattr(switching, "np", _FlippedSingularVectors())
+    np.testing.assert_allclose(switching.bifurcation_direction(bp, tangent, branch.scales, 1), direction,
+                               rtol=0, atol=1e-12)
+
+
 def test_branch_is_a_data_frame_like_its_table(tmp_path):
     """In memory, branch.frame holds the rows written to points.csv, point by point."""
     problem, guess = elastica_pinned(1.0, nodes=101)

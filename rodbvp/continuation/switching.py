@@ -38,11 +38,20 @@ def branch_tangent(branch: Branch, point: Point) -> np.ndarray:
 
 
 def bifurcation_direction(bp: Point, tangent: np.ndarray, scales: BranchScales, dimension: int) -> np.ndarray:
-    """The unit direction of the kernel at ``bp`` most transverse to ``tangent``."""
+    """The unit direction of the kernel at ``bp`` most transverse to ``tangent``, oriented so
+    that its largest component (in the branch's scaled coordinates) is positive.
+
+    A singular vector's sign is arbitrary, and LAPACK's flips with the last bits of the matrix:
+    without an orientation, sense +1 of one run was sense -1 of another whose arithmetic
+    differed by round-off (the two bifurcated branches of continuation_runs/pinned_helix.toml
+    and helix_family_II.toml swapped numbers).  The largest component is the convention of
+    scikit-learn's ``svd_flip``; it is decided by round-off only where two components are
+    equally large."""
     kernel = null_space(bp, scales, max(dimension, 1))
     transverse = kernel - np.outer(tangent, tangent @ kernel)
     u, _, _ = np.linalg.svd(transverse, full_matrices=False)
-    return u[:, 0]
+    direction = u[:, 0]
+    return direction if direction[np.argmax(np.abs(direction))] > 0 else -direction
 
 
 def switch(engine, branch: Branch, point: Point, senses: Sequence[float] = (1.0, -1.0),

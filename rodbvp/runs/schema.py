@@ -419,7 +419,8 @@ PLOT = Section("plot", "The run's bifurcation diagram (bifurcation.png).", (
 SWITCH_OWN = (
     Key("at", BranchPoints(), "the located BPs of branch 1 to switch at; a number that does not exist "
                               "is an error as soon as branch 1 ends (before any switching)", [1]),
-    Key("senses", Senses(), "the senses along the bifurcation direction; one new branch each", [1.0]),
+    Key("senses", Senses(), "the senses along the bifurcation direction (oriented with its largest "
+                            "scaled component positive); one new branch each", [1.0]),
     Key("problem", Table(), "builder arguments changed on the new branches (keys of the [problem] "
                             "kind, e.g. {fix_rotation = true}); the kind cannot change", None),
 )
