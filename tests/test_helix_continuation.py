@@ -22,6 +22,7 @@ from rodbvp.continuation.events import BranchPoint
 from rodbvp.continuation.points import LOCATED, UNCONFIRMED, BranchScales
 from rodbvp.continuation.step import step_offset
 from rodbvp.exact.helix import Helix
+from rodbvp.exact.predictions import critical_twist
 from rodbvp.problems.helix_problems import clamped_helix, force_axis_problem, pinned_helix, twisted_ring
 from rodbvp.problems.straight_rod import clamped_strip, elastica_end_rotation, elastica_pinned, greenhill
 from rodbvp.runs.runner import ConfigError, run_config
@@ -343,3 +344,43 @@ def test_start_on_a_bound_continues():
     branch = engine.run(engine.start_point(guess))
     assert len(branch.points) == 4 and branch.stop is Stop.MAX_STEPS
 
+
+
+def test_nearly_straight_helix_keeps_to_the_helix_under_the_accuracy_policy():
+    """Problem (b) at alpha = pi/64 under the default settings (the accuracy policy, whose
+    loosest corrector tolerance is 1e-6): ``stay_on_trivial`` holds every point to the helix
+    and the branch passes family II's first seven '+' critical twists, each located to 1e-8 of
+    the paper's prediction (``eq:ckappa0``).  When the trivial distance allowed was 1e3 tol (1e-3),
+    a step landed on the bifurcated helix next to n = 3 (amplitude 4e-4) and the branch ended at
+    s3 = 1.6185 with two of the seven."""
+    alpha = np.pi / 64
+    helix = Helix(alpha=alpha, chi3=CHI3, s3=0.0990085701647803)
+    problem, guess = force_axis_problem(helix, "b")
+    engine = Continuation(problem, "s3", ContinuationSettings(ds=0.1, ds_max=0.3, max_steps=80, bounds=(-10.0, 3.6),
+                                                              stay_on_trivial=True))
+    branch = engine.run(engine.start_point(guess))
+    assert branch.stop == Stop.BOUND, branch.stop_reason
+    located = np.array([pt.parameter for pt in branch.of_type("BP")])
+    predicted = np.array([critical_twist("II", n, "+", alpha, chi3=CHI3).s3 for n in range(1, 8)])
+    assert located.size == predicted.size
+    np.testing.assert_allclose(located, predicted, rtol=LOCATION_RTOL)
+    for point in branch.points:  # every stored point is the helix: its tension is the closed form's
+        helix = Helix(alpha=alpha, chi3=CHI3, s3=_twist_of(problem, point.parameter))
+        assert abs(point.solution.nu - helix.tension) <= LOADS_RTOL * max(1.0, abs(helix.tension))
+
+
+def test_a_zoomed_fit_keeps_its_points_off_the_root():
+    """Problem (b) at alpha = 3 pi / 16 from s3 = 0.512 (the helix sweep of ``rodbvp plots``):
+    the degree-10 fit over the step to family II's n = 1 '-' critical twist is not trusted and
+    the segment is narrowed around its root.  With 11 points the narrowed interval had its
+    middle point on that root, where the corrector is noise (bc residual 1e-7 against 1e-13
+    elsewhere), and the BP came out 1.1e-7 from the prediction; the zooms now lay an even
+    number of points."""
+    alpha = 3 * np.pi / 16
+    problem, guess = force_axis_problem(Helix(alpha=alpha, chi3=CHI3, s3=0.5119397662556434), "b")
+    engine = Continuation(problem, "s3", ContinuationSettings(ds=0.1, ds_max=0.3, max_steps=10, bounds=(-10.0, 0.7),
+                                                              stay_on_trivial=True))
+    branch = engine.run(engine.start_point(guess))
+    predicted = critical_twist("II", 1, "-", alpha, chi3=CHI3).s3
+    located = [pt.parameter for pt in branch.of_type("BP") if abs(pt.parameter - predicted) < 1e-3]
+    assert located and abs(located[0] - predicted) <= LOCATION_RTOL * abs(predicted)

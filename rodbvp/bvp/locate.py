@@ -163,7 +163,8 @@ def chebyshev_roots(measure: Callable[[float], float], a: float, b: float, degre
     trusted when truncating it by two degrees moves its root by less than CHEBYSHEV_RTOL of
     the interval; otherwise the interval shrinks to a quarter around the root (a function
     with a nearby singularity, e.g. a helix problem near s3 = tau0) and the points are laid
-    again, at most CHEBYSHEV_ZOOMS times, as long as that shift keeps falling (the points of
+    again (at an odd degree, so that none lies at the centre, on the root found), at most
+    CHEBYSHEV_ZOOMS times, as long as that shift keeps falling (the points of
     a narrow interval come near the root, where the measure's noise grows); the fit with the
     smallest shift is returned.  Should a point fall within CHEBYSHEV_GUARD of the
     interval of a root, the points of the next degree are used.
@@ -171,7 +172,11 @@ def chebyshev_roots(measure: Callable[[float], float], a: float, b: float, degre
     lower, upper = a, b
     best = None
     for zoom in range(CHEBYSHEV_ZOOMS + 1):
-        roots, nodes, values, shift = _chebyshev_fit(measure, lower, upper, degree)
+        # a zoomed interval is centred on the root found, where an odd number of Chebyshev
+        # points (an even degree) has its middle point, in the measure's noise: zooms use an
+        # odd degree, whose points straddle the centre
+        order = degree if zoom == 0 or degree % 2 else degree + 1
+        roots, nodes, values, shift = _chebyshev_fit(measure, lower, upper, order)
         if best is not None and shift >= best[3]:
             break  # a narrower interval brings the points nearer the root's noise: no gain
         best = (roots, nodes, values, shift)

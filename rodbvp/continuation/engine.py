@@ -61,7 +61,12 @@ from rodbvp.continuation.step import correct, step_offset, trivial_offset
 #: from the last two or (double kernels) three.  Special points keep theirs, for switching.
 KEPT_HISTORIES = 3
 #: A corrector is off the trivial branch when its distance from it (scaled states and
-#: unknowns) exceeds this multiple of the tolerance: the solution checks allow the same factor.
+#: unknowns) exceeds this multiple of the error allowed to a point: ``accuracy`` under the
+#: accuracy policy, else ``tol`` (the solution checks allow the same factor).  Not of ``tol``
+#: under the policy: there ``tol`` is the loosest corrector tolerance, 1e-6 by default, and a
+#: distance of 1e-3 let the helix of problem (b) at alpha = pi/64 step onto the bifurcated
+#: helix next to family II's n = 3 BP (amplitude 4e-4) and follow it, which lost five of
+#: the family's seven BPs there (the helix sweep of ``rodbvp plots``).
 TRIVIAL_FACTOR = 1e3
 
 
@@ -419,9 +424,9 @@ class Continuation:
                           f"{np.tan(s.max_turn):.3g}): a jump to another branch")
         if s.stay_on_trivial and self.problem.trivial is not None and not switched:
             distance = trivial_offset(solution, scales)
-            if distance > TRIVIAL_FACTOR * s.tol:
-                return None, (f"the corrector left the trivial branch (distance {distance:.3g} > "
-                              f"{TRIVIAL_FACTOR * s.tol:.3g})")
+            limit = TRIVIAL_FACTOR * (s.accuracy if s.adapt_tol else s.tol)
+            if distance > limit:
+                return None, f"the corrector left the trivial branch (distance {distance:.3g} > {limit:.3g})"
         return self._accurate(new, current, ds, scales, s.detection_steps), ""
 
     def _detectors(self) -> list:
