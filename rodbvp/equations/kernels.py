@@ -42,6 +42,9 @@ N_CORE = 5
 N_INPUT = 6
 #: Index of nu among the forward-mode inputs.
 NU = 5
+#: Every core input carried (the end-condition, observable and residual kernels, which work
+#: with all of them).
+ALL_CARRIED = np.ones(N_CORE, dtype=np.bool_)
 #: Rows of the observables array returned by :func:`observables`.
 OBSERVABLES = (
     "F1", "F2", "F3", "F_squared", "F_dot_S", "S1", "S2", "S3",
@@ -90,13 +93,16 @@ def _quadratic_energy(k1, k2, k3, quad, S, G, dG, third) -> float:
 
 
 @njit(cache=True, error_model="numpy", inline="always")
-def _core_point(core, nu, exps, coefs, ccoef, quad, want_jac, work, f, J, pcoefs, pquad):
+def _core_point(core, nu, exps, coefs, ccoef, quad, want_jac, work, f, J, pcoefs, pquad, carried):
     """Core right-hand side f (5,) at one point; with want_jac (True, or None: see
     :func:`evaluate_system`) also J (5, 6 + k) =
     df/d(core, nu, p_1..p_k), the last k columns those of the linear energy parameters whose
     term sets are the rows of ``pcoefs`` (k, n) / ``pquad`` (k, 14).
 
     ``work`` is a scratch tuple of arrays created by :func:`_workspace` (with 6 + k columns).
+    ``carried`` (N_CORE booleans) says which core inputs the layout has states for: the
+    forward-mode columns of the others (a planar rod's kappa_1, kappa_3 and P_1) are never read,
+    and are zeroed instead of computed (a third of the planar Jacobian's cost).
     Returns (energy, T, W); the forward-mode arrays (S, dS, Fvec, dF, ...) stay in ``work`` for
     reuse by the reconstruction and the end conditions.
     """
@@ -126,6 +132,13 @@ def _core_point(core, nu, exps, coefs, ccoef, quad, want_jac, work, f, J, pcoefs
         return energy, T, W
     n_linear = pcoefs.shape[0]
     for x in range(N_INPUT + n_linear):
+        if x < N_CORE and not carried[x]:
+            for i in range(N_CORE):
+                J[i, x] = 0.0
+            for i in range(3):
+                dS[i, x] = 0.0
+                dF[i, x] = 0.0
+            continue
         dk[:, x] = 0.0
         dP[:, x] = 0.0
         if x < 3:
@@ -188,14 +201,14 @@ def core_point_with_jacobian(core, nu, exps, coefs, ccoef, quad, work, f, J, pco
     evaluate a few points (the end conditions) call it: inlined, it would be compiled again
     into each of them, seconds of a cold start.  The mesh kernels inline :func:`_core_point`,
     where a call per node would cost time."""
-    return _core_point(core, nu, exps, coefs, ccoef, quad, True, work, f, J, pcoefs, pquad)
+    return _core_point(core, nu, exps, coefs, ccoef, quad, True, work, f, J, pcoefs, pquad, ALL_CARRIED)
 
 
 @njit(cache=True, error_model="numpy")
 def core_point_values(core, nu, exps, coefs, ccoef, quad, work, f, J, pcoefs, pquad):
     """:func:`_core_point` without its Jacobian as a compiled function of its own (for the
     kernels of observables and residuals, as :func:`core_point_with_jacobian`)."""
-    return _core_point(core, nu, exps, coefs, ccoef, quad, None, work, f, J, pcoefs, pquad)
+    return _core_point(core, nu, exps, coefs, ccoef, quad, None, work, f, J, pcoefs, pquad, ALL_CARRIED)
 
 
 @njit(cache=True, error_model="numpy")
@@ -344,6 +357,9 @@ def evaluate_system(y, nu, length, frame_rate, helical_rate, codes, exps, coefs,
     work = _workspace(n_inputs)
     S, dS, Fvec, dF = work[0], work[8], work[13], work[14]
     core = np.empty(N_CORE)
+    carried = np.empty(N_CORE, dtype=np.bool_)
+    for i in range(N_CORE):
+        carried[i] = codes[i] >= 0
     f = np.empty(N_CORE)
     J = np.zeros((N_CORE, n_inputs))
     cyl = np.empty(2)
@@ -359,7 +375,7 @@ def evaluate_system(y, nu, length, frame_rate, helical_rate, codes, exps, coefs,
     spin_components = 2 if twist_free else 3
     for col in range(m):
         _gather_core(y, col, codes, core)
-        _core_point(core, nu, exps, coefs, ccoef, quad, want_jac, work, f, J, pcoefs, pquad)
+        _core_point(core, nu, exps, coefs, ccoef, quad, want_jac, work, f, J, pcoefs, pquad, carried)
         if twist_free:
             _twist_free_terms(core, frame_rate, f, J, want_jac)
             dydt[twist_row, col] = length * (core[2] - frame_rate)
