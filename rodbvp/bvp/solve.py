@@ -25,6 +25,10 @@ DEFAULT_TOL = 1e-9
 DEFAULT_MAX_NODES = 20000
 #: Points of the fine grid on which solutions are checked and integrated.
 CHECK_POINTS = 2001
+#: That grid and its interval midpoints, built once (every solution is checked on them; read,
+#: never written)
+_CHECK_GRID = np.linspace(T_START, T_END, CHECK_POINTS)
+_CHECK_MIDPOINTS = 0.5 * (_CHECK_GRID[1:] + _CHECK_GRID[:-1])
 #: A check passes when its measure is below CHECK_FACTOR x tol: solve_bvp controls an
 #: RMS residual per interval, the checks look at maxima on a finer grid.
 CHECK_FACTOR = 1e3
@@ -111,7 +115,7 @@ class Solution:
         """The states on the CHECK_POINTS grid, evaluated once (a Solution's states do not
         change)."""
         if self._check_states is None:
-            self._check_states = self(np.linspace(T_START, T_END, CHECK_POINTS))
+            self._check_states = self(_CHECK_GRID)
         return self._check_states
 
     def check_grid_observables(self) -> dict[str, np.ndarray]:
@@ -146,7 +150,6 @@ class Solution:
         first end) and L: the columns of a branch table, computed once from
         :meth:`check_grid_observables`."""
         if self._loads is None:
-            t = np.linspace(T_START, T_END, CHECK_POINTS)
             obs = self.check_grid_observables()
             force = np.sqrt(obs["F_squared"])
             # the terms F is a sum of (eq:vecF: S', kappa_3 S, kappa S_3, kappa.S - F - nu)
@@ -157,7 +160,7 @@ class Solution:
             else:
                 j = float("nan")  # F = 0 to round-off: its direction, and J with it, is noise
             self._loads = {"f": float(force.mean()), "j": j, "nu": self.nu,
-                           "energy": float(simpson(obs["energy_density"], x=t) * self.length),
+                           "energy": float(simpson(obs["energy_density"], x=_CHECK_GRID) * self.length),
                            "s3": float(obs["S3"][0]), "L": self.length}
         return dict(self._loads)
 
@@ -165,10 +168,8 @@ class Solution:
 def check(solution: Solution, tol: float) -> dict[str, float]:
     """Measures of a solution's quality on a fine grid (all should be ~tol or below)."""
     problem = solution.problem
-    t = np.linspace(T_START, T_END, CHECK_POINTS)
-    mid = 0.5 * (t[1:] + t[:-1])
-    y, dy = solution.with_derivatives(mid)
-    f = problem.fun(mid, y, solution.p)
+    y, dy = solution.with_derivatives(_CHECK_MIDPOINTS)
+    f = problem.fun(_CHECK_MIDPOINTS, y, solution.p)
     ode = np.abs(dy - f) / (1.0 + np.abs(f))
     obs = solution.check_grid_observables()
     F2, FS = obs["F_squared"], obs["F_dot_S"]
