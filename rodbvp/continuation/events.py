@@ -70,6 +70,12 @@ def _bracketed(kind: str, previous: Point, new: Point, error: Exception, event: 
                                       bracket=(lo, hi), message=f"not located: {error}"))
 
 
+def _located(kind: str, point: Point, previous: Point, new: Point, test: float, event: str = "") -> Finding:
+    """The finding of a point located between ``previous`` and ``new``, its test value ``test``."""
+    return Finding(point, SpecialPoint(kind, None, point.parameter, event=event, status=LOCATED,
+                                       bracket=(previous.parameter, new.parameter), test=float(test)))
+
+
 def _root(kind: str, segment: Segment, previous: Point, new: Point, measure: Callable[[Point], float],
           event: str = "") -> Finding:
     """Locate the root of ``measure`` on the segment; a failure keeps the bracket."""
@@ -80,9 +86,7 @@ def _root(kind: str, segment: Segment, previous: Point, new: Point, measure: Cal
     except (LocationError, RuntimeError) as error:
         return _bracketed(kind, previous, new, error, event)
     point.ds = found.x
-    return Finding(point, SpecialPoint(kind, None, point.parameter, event=event, status=LOCATED,
-                                       bracket=(previous.parameter, new.parameter),
-                                       test=float(measure(point))))
+    return _located(kind, point, previous, new, measure(point), event)
 
 
 class Fold:
@@ -222,9 +226,7 @@ class Bound:
             point = segment.at_parameter(value)
         except RuntimeError:
             return [_root(self.kind, segment, previous, new, lambda pt: pt.parameter - value)]
-        return [Finding(point, SpecialPoint(self.kind, None, point.parameter, status=LOCATED,
-                                            bracket=(previous.parameter, new.parameter),
-                                            test=point.parameter - value))]
+        return [_located(self.kind, point, previous, new, point.parameter - value)]
 
 
 def user_events(events: dict[str, Callable[[Solution], float]]) -> list[UserEvent]:
