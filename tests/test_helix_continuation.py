@@ -346,6 +346,25 @@ def test_start_on_a_bound_continues():
 
 
 
+def test_a_start_on_a_branch_point_leaves_along_the_helix():
+    """Problem (c) at alpha = pi/4 started at s3 = 2 tau0, its double root II n = 1
+    (docs/ERRATA.md E13), where the shooting matrix has a kernel plane: the branch says so and
+    leaves along the helix (the direction of the plane in which s3 moves), every point with the
+    helix's closed-form tension.  With the tangent any unit vector of the plane (set by round-off
+    and the Runge-Kutta error) the first step turned by 0.6 rad and the branch ended at ds_min."""
+    alpha = np.pi / 4
+    s3 = 2 * Helix(alpha=alpha, s3=0.0).torsion
+    problem, guess = force_axis_problem(Helix(alpha=alpha, s3=s3), "c")
+    engine = Continuation(problem, "s3", ContinuationSettings(ds=0.1, ds_max=0.3, max_steps=6))
+    branch = engine.run(engine.start_point(guess))
+    assert branch.stop == Stop.MAX_STEPS, branch.stop_reason
+    assert any("is a branch point" in warning for warning in branch.warnings)
+    assert branch.points[-1].parameter > s3 + 0.5
+    for point in branch.points:
+        helix = Helix(alpha=alpha, s3=point.parameter)
+        assert abs(point.solution.nu - helix.tension) <= LOADS_RTOL * max(1.0, abs(helix.tension))
+
+
 def test_nearly_straight_helix_keeps_to_the_helix_under_the_accuracy_policy():
     """Problem (b) at alpha = pi/64 under the default settings (the accuracy policy, whose
     loosest corrector tolerance is 1e-6): ``stay_on_trivial`` holds every point to the helix
