@@ -185,6 +185,37 @@ def test_linearised_solution_between_the_steps_is_the_variational_solution(rng):
     expected = reference.sol(between)
     np.testing.assert_allclose(lin.perturbation(direction, between), expected, atol=1e-9 * np.abs(expected).max())
 
+def test_extrapolated_shooting_matrix_converges_at_fifth_order():
+    """The shooting matrix (Runge-Kutta with N and N/2 steps, extrapolated) against the one from
+    an independent DOP853 integration of X' = A X + B: its error falls by about 2^5 per halving
+    of the step (2^4 for the classical scheme alone)."""
+    problem, (t, y, p) = clamped_helix(Helix(alpha=0.8, radius=1.0, chi3=0.7, s3=0.9))
+    solution = solution_from_states(problem, t, y, p)
+    n, k = problem.equations.layout.n, p.size
+
+    def variational(tt, x):
+        jac_y, jac_p = problem.fun_jac(np.array([tt]), solution(np.array([tt])), p)
+        X = jac_y[:, :, 0] @ x.reshape(n, n + k)
+        X[:, n:] += jac_p[:, :, 0]
+        return X.ravel()
+
+    start = np.hstack([np.eye(n), np.zeros((n, k))]).ravel()
+    end = solve_ivp(variational, (-0.5, 0.5), start, method="DOP853", rtol=1e-13, atol=1e-13).y[:, -1]
+    X = end.reshape(n, n + k)
+    ja, jb, jp = problem.bc_jac(y[:, 0], y[:, -1], p)
+    reference = np.hstack([ja + jb @ X[:, :n], jb @ X[:, n:] + jp])
+    errors = [np.abs(linearize(solution, steps).matrix - reference).max() for steps in (16, 32, 64)]
+    assert errors[-1] <= 1e-7 * np.abs(reference).max()
+    for coarse, fine in zip(errors, errors[1:]):
+        assert coarse / fine >= 2 ** 4.5, errors
+
+
+def test_variational_steps_must_be_even():
+    problem, (t, y, p) = clamped_helix(Helix(alpha=0.8, radius=1.0, chi3=0.7, s3=0.9))
+    with pytest.raises(ValueError, match="even"):
+        linearize(solution_from_states(problem, t, y, p), steps=15)
+
+
 def test_exact_states_that_are_no_solution_are_flagged():
     helix = Helix(alpha=0.8, radius=1.0, chi3=0.7, s3=0.9)
     problem, (t, y, p) = clamped_helix(helix, nodes=401)

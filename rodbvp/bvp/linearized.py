@@ -4,7 +4,16 @@ Along a solution y(t) the variational equations X' = A(t) X + B(t), with
 A = df/dy and B = df/dp (unknown parameters), are integrated from t = -1/2 with
 X(-1/2) = [I | 0] by a compiled classical Runge-Kutta scheme on a fixed uniform grid
 (fixed so that the result is a smooth function of the problem's parameters, which
-root finding on it needs).  The shooting (bordered) matrix
+root finding on it needs), with N steps and with N/2 on every other sample of the same
+Jacobians, and the two are combined by Richardson's extrapolation,
+X = X_N + (X_N - X_{N/2}) / (2^4 - 1): the scheme's h^4 error cancels, and what is left is
+O(h^5) (the scheme is not symmetric).  Measured against 12000-step integrations
+(max-norm, relative), N = 500 extrapolated is as accurate as 1500 plain steps or better --
+straight elastica at P L^2/B = 97: 2.1e-10 against 3.2e-10; buckled elastica at 70: 7.5e-8
+against 4.4e-7; buckled Greenhill rod: 6.2e-11 against 9.8e-11; helices at alpha = pi/4,
+pi/64, 1.3: 1.1e-13, 4.8e-12, 3.9e-12 against 2.9e-13, 4.8e-12, 4.0e-12 -- with the
+Jacobians at a third of the points and half the Runge-Kutta steps; N = 250 extrapolated is
+4 to 8 times closer than 500 plain steps.  The shooting (bordered) matrix
 
     M = [ B_a + B_b Phi(1/2) ,  B_b Psi(1/2) + B_p ]
 
@@ -25,8 +34,12 @@ from numba import njit
 from rodbvp.bvp.problem import T_END, T_START
 from rodbvp.bvp.solve import Solution
 
-#: Runge-Kutta steps of the variational integration (error ~ (L h |A|)^4 per unit t).
-DEFAULT_STEPS = 4000
+#: Runge-Kutta steps of the variational integration, extrapolated with half as many (module
+#: docstring; error ~ (L h |A|)^5): as accurate as the 4000 plain steps it replaces (6.8e-12
+#: against 6e-12 on the straight elastica at P L^2/B = 97).
+DEFAULT_STEPS = 1000
+#: Richardson's divisor for the classical Runge-Kutta scheme (order 4) between N and N/2 steps.
+RICHARDSON_DIVISOR = 2.0 ** 4 - 1.0
 
 
 @njit(cache=True, error_model="numpy", inline="always")
@@ -57,14 +70,16 @@ def _store(history, step, X):
 
 
 @njit(cache=True, error_model="numpy")
-def _rk4_linear(A, B, h, record):
-    """Integrate X' = A X + B on a uniform grid; A (n, n, 2N+1), B (n, k, 2N+1) sampled at
-    nodes and midpoints, X(0) = [I | 0].  Returns X(end) (n, n + k) and, with ``record``,
-    X at every node (N+1, n, n + k) (else an empty array).  The stages are written out
-    (no temporaries, and the zeros of A -- the frame and position rows are sparse -- skipped)."""
+def _rk4_linear(A, B, h, record, stride):
+    """Integrate X' = A X + B on a uniform grid of step h; A (n, n, 2 N stride + 1) and B (n, k,
+    2 N stride + 1) are sampled at the nodes and midpoints of the grid of step h / stride, and
+    every ``stride``-th sample is used (N steps); X(0) = [I | 0].  Returns X(end) (n, n + k)
+    and, with ``record``, X at every node (N+1, n, n + k) (else an empty array).  The stages
+    are written out (no temporaries, and the zeros of A -- the frame and position rows are
+    sparse -- skipped)."""
     n = A.shape[0]
     k = B.shape[1]
-    steps = (A.shape[2] - 1) // 2
+    steps = (A.shape[2] - 1) // (2 * stride)
     history = np.zeros((steps + 1 if record else 0, n, n + k))
     X = np.zeros((n, n + k))
     for i in range(n):
@@ -73,10 +88,11 @@ def _rk4_linear(A, B, h, record):
     for step in range(steps):
         if record:
             _store(history, step, X)
-        _stage(A, B, 2 * step, X, 0.0, X, k1)
-        _stage(A, B, 2 * step + 1, X, 0.5 * h, k1, k2)
-        _stage(A, B, 2 * step + 1, X, 0.5 * h, k2, k3)
-        _stage(A, B, 2 * step + 2, X, h, k3, k4)
+        node = 2 * stride * step
+        _stage(A, B, node, X, 0.0, X, k1)
+        _stage(A, B, node + stride, X, 0.5 * h, k1, k2)
+        _stage(A, B, node + stride, X, 0.5 * h, k2, k3)
+        _stage(A, B, node + 2 * stride, X, h, k3, k4)
         for i in range(n):
             for j in range(n + k):
                 X[i, j] += (h / 6.0) * (k1[i, j] + 2.0 * k2[i, j] + 2.0 * k3[i, j] + k4[i, j])
@@ -130,7 +146,7 @@ class Linearization:
         if self.history is None:
             raise ValueError("linearize(..., record=True) is needed for perturbation()")
         # cubic interpolation errs like the Runge-Kutta solution it interpolates (~h^4 |X''''|,
-        # h^4 = 4e-15 at DEFAULT_STEPS, 2e-11 at the continuation's 500 detection steps);
+        # h^4 = 1e-12 at DEFAULT_STEPS, 2.6e-10 at the continuation's 250 detection steps);
         # linear interpolation (~h^2) would add more than either
         step = (self.t[-1] - self.t[0]) / (self.t.size - 1)
         return _local_cubic(self.history, np.ascontiguousarray(direction, dtype=float), float(self.t[0]), step,
@@ -164,8 +180,8 @@ def linearize(solution: Solution, steps: int = DEFAULT_STEPS, record: bool = Fal
     ----------
     solution : Solution
     steps : int
-        Runge-Kutta steps on [-1/2, 1/2] (fixed, so that the result is smooth in the
-        solution's parameters).
+        Runge-Kutta steps on [-1/2, 1/2] (even; fixed, so that the result is smooth in the
+        solution's parameters), extrapolated with steps / 2 (module docstring).
     record : bool
         Also keep the variational solution X(t) at every step (predictors along null
         directions, :meth:`Linearization.perturbation`).
@@ -190,12 +206,18 @@ def linearize(solution: Solution, steps: int = DEFAULT_STEPS, record: bool = Fal
     >>> lin.matrix.shape, bool(lin.smallest > 1e-3)
     ((9, 9), True)
     """
+    if steps < 2 or steps % 2:
+        raise ValueError(f"the variational integration takes an even number of Runge-Kutta steps >= 2 (it "
+                         f"is extrapolated with half as many), got {steps}")
     problem = solution.problem
     t = np.linspace(T_START, T_END, 2 * steps + 1)
     y = solution(t)
     jac_y, jac_p = problem.fun_jac(t, y, solution.p)
+    jac_y, jac_p = np.ascontiguousarray(jac_y), np.ascontiguousarray(jac_p)
     h = (T_END - T_START) / steps
-    X, history = _rk4_linear(np.ascontiguousarray(jac_y), np.ascontiguousarray(jac_p), h, record)
+    X, history = _rk4_linear(jac_y, jac_p, h, record, 1)
+    X_half, _ = _rk4_linear(jac_y, jac_p, 2.0 * h, False, 2)
+    X = X + (X - X_half) / RICHARDSON_DIVISOR
     n = problem.equations.layout.n
     full = problem.full_parameters(solution.p)
     _, ja, jb, jp = problem.evaluate_bc(y[:, 0], y[:, -1], full)

@@ -14,14 +14,22 @@ import numpy as np
 
 from rodbvp.bvp.solve import DEFAULT_MAX_NODES, Solution
 
-#: Variational steps per point along a branch (see ContinuationSettings.variational_steps).
-CONTINUATION_VARIATIONAL_STEPS = 1500
-#: Variational steps at the accepted points of a branch (ContinuationSettings.detection_steps):
-#: a third of CONTINUATION_VARIATIONAL_STEPS.  The Runge-Kutta error falls like steps^-4, and at
-#: this count the shooting matrices were within 6e-7 relative of converged ones on the buckled
-#: elastica at P L^2/B = 70, within 5e-10 on Greenhill rods and helices (against 7e-9 and
-#: 6e-12 at 1500 steps; 12000-step references).
-CONTINUATION_DETECTION_STEPS = CONTINUATION_VARIATIONAL_STEPS // 3
+#: Variational steps per point along a branch (see ContinuationSettings.variational_steps),
+#: extrapolated with half as many (:mod:`rodbvp.bvp.linearized`), with the Jacobians at two
+#: thirds of the points of the 1500 plain steps this replaced and closer to converged shooting
+#: matrices (max-norm, relative, against 12000-step references): 2.3e-9 against 4.4e-7 on the
+#: buckled elastica at P L^2/B = 70, 2.1e-12 against 9.8e-11 on a buckled Greenhill rod, and on
+#: helices at alpha = pi/64 3.6e-10 against 3.7e-9 at s3 = 3.6, 1.1e-8 against 6.7e-8 at s3 = 6.
+CONTINUATION_VARIATIONAL_STEPS = 1000
+#: Variational steps at the accepted points of a branch (ContinuationSettings.detection_steps),
+#: half of CONTINUATION_VARIATIONAL_STEPS: their test functions only bracket special points and
+#: their variational solutions are predictors.  Extrapolated, 500 steps are closer to converged
+#: than the 500 plain steps this replaced: 7.5e-8 against 3.6e-5 on the buckled elastica at 70,
+#: 6.2e-11 against 7.9e-9 on the Greenhill rod, 1.2e-8 against 3.0e-7 on the helix at pi/64 and
+#: s3 = 3.6.  The accepted points also set where the segments lie and their correctors' start,
+#: and at alpha = pi/64, where the location is noise-limited, 250 extrapolated steps moved
+#: family II's n = 7 point of problem (b) by 1.7e-8 (500: 7.2e-9; 500 plain: 3.7e-9).
+CONTINUATION_DETECTION_STEPS = CONTINUATION_VARIATIONAL_STEPS // 2
 #: The name of the self-contact event (``contact_thickness``).
 CONTACT_EVENT = "contact"
 
@@ -112,6 +120,10 @@ class ContinuationSettings:
             if not isinstance(value, int) or isinstance(value, bool) or value < (0 if name == "easy_iterations" else 1):
                 raise SettingsError(f"{name} must be a whole number >= {0 if name == 'easy_iterations' else 1}, "
                                     f"got {value!r}")
+        for name in ("variational_steps", "detection_steps"):
+            if getattr(self, name) % 2:
+                raise SettingsError(f"{name} must be even (the variational integration is extrapolated with half "
+                                    f"as many steps), got {getattr(self, name)}")
         if not 0.0 < self.shrink < 1.0 < self.grow:
             raise SettingsError(f"the step factors must satisfy 0 < shrink < 1 < grow, got shrink = {self.shrink}, "
                                 f"grow = {self.grow}")

@@ -369,9 +369,9 @@ SETTING_KEYS: dict[str, tuple[ValueType, str]] = {
     "detect_double_kernels": (Boolean(), "locate symmetry-induced double kernels (BP, minimum of sigma_min)"),
     "stay_on_trivial": (Boolean(), "reject steps that leave the problem's trivial branch "
                                    "(helices, straight rods, rings)"),
-    "variational_steps": (WHOLE, "Runge-Kutta steps of the linearised problem at the first point, the located "
+    "variational_steps": (WHOLE, "Runge-Kutta steps (even) of the linearised problem at the first point, the located "
                                  "points and switching"),
-    "detection_steps": (WHOLE, "Runge-Kutta steps of the linearised problem at the accepted points (their test "
+    "detection_steps": (WHOLE, "Runge-Kutta steps (even) of the linearised problem at the accepted points (their test "
                                "functions bracket special points)"),
     "stop_at": (Subset(("LP", "BP")), "end the branch at its first located special point of these types"),
     "contact_thickness": (POSITIVE, "the rod's thickness: self-contact is located (the event column `contact`, "

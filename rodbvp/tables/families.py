@@ -61,10 +61,11 @@ PARITY_RTOL = 1e-4
 #: problem's modes tabulated lie >= 0.2/rho0 apart; two closer than a grid cell could hide
 #: each other).
 SCAN_SPACING = 0.05
-#: Runge-Kutta steps of the variational solutions of the tables' continuations and scans: the
-#: exponents reach |QL| ~ 25 for the modes tabulated, so 1000 steps leave (h |QL|)^4 / 5! ~ 3e-9,
-#: three orders inside the tables' 1e-6.
-VARIATIONAL_STEPS = 1000
+#: Runge-Kutta steps of the variational solutions of the tables' continuations and scans,
+#: extrapolated with half as many (:mod:`rodbvp.bvp.linearized`): the exponents reach |QL| ~ 25
+#: for the modes tabulated, so 500 steps leave ~(h |QL|)^5 / 6! ~ 4e-10, orders inside the
+#: tables' 1e-6 (the 1000 plain steps this replaced: (h |QL|)^4 / 5! ~ 3e-9).
+VARIATIONAL_STEPS = 500
 #: Mesh of the linearised scans: the helix is exact on any mesh (its states are constant in
 #: the frame turning at tau0) and the variational solutions are integrated on their own
 #: VARIATIONAL_STEPS grid, so the mesh only carries the trivial state -- the 41 nodes of the
