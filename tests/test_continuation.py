@@ -15,8 +15,10 @@ from rodbvp.continuation import (
     read_special_points,
     Stop,
 )
+from rodbvp.continuation import segment as segment_module
+from rodbvp.continuation.events import BP_DEGREE
 from rodbvp.problems.helix_problems import twisted_ring
-from rodbvp.problems.straight_rod import clamped_strip, elastica_load, elastica_pinned
+from rodbvp.problems.straight_rod import clamped_strip, elastica_load, elastica_pinned, greenhill
 from rodbvp.runs.runner import ConfigError, run_config
 
 GREENHILL_CLAMPED = 2 * 4.493409457909064
@@ -65,12 +67,35 @@ def greenhill_runs(tmp_path_factory):
     ("greenhill_hinged", 2 * np.pi),
 ])
 def test_greenhill_runs(config, expected, greenhill_runs):
-    """The first BP in M L / B = s3 L (L = 1) is a double kernel found as a minimum."""
+    """The first BP in M L / B = s3 L (L = 1) is a double kernel (the double root of det A)."""
     special = read_special_points(greenhill_runs[config])
     bp = special[special["type"] == "BP"].iloc[0]
     assert bp["s3"] * bp["L"] == pytest.approx(expected, rel=LOCATION_RTOL)
     assert bp["value"] == pytest.approx(expected, rel=LOCATION_RTOL)
     assert bp["kernel_dimension"] == 2
+
+
+def test_double_kernel_is_located_as_the_double_root_of_the_bp_test(monkeypatch):
+    """The isotropic Greenhill rod's first BP, a kernel of dimension two where det A touches zero:
+    located by the BP_DEGREE + 1 correctors of one Chebyshev fit of det A (one more should a
+    Chebyshev point fall next to the root, and the end point's one at the bound), to 1e-13 of
+    the closed form M L / B = 2 x1 (tan x1 = x1).  Brent's minimiser on the V-shaped sigma_min
+    took 34 correctors and came out 1.5e-12 off."""
+    counted = {"correctors": 0}
+    original = segment_module.correct
+
+    def counting(*args, **kwargs):
+        counted["correctors"] += 1
+        return original(*args, **kwargs)
+
+    monkeypatch.setattr(segment_module, "correct", counting)
+    problem, guess = greenhill("clamped", 0.0, nodes=101)
+    engine = Continuation(problem, "twist", ContinuationSettings(ds=0.5, ds_max=0.5, max_steps=200, bounds=(-1.0, 9.5)))
+    branch = engine.run(engine.start_point(guess))
+    bps = branch.of_type("BP")
+    assert len(bps) == 1 and bps[0].kernel_dimension == 2
+    assert bps[0].parameter == pytest.approx(GREENHILL_CLAMPED, rel=1e-13)
+    assert counted["correctors"] <= BP_DEGREE + 3
 
 
 def test_michell_ring_run(tmp_path):

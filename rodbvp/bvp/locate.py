@@ -151,10 +151,12 @@ def gap_dimension(singular_values: np.ndarray, largest: int = 3) -> int:
     return dimension
 
 
-def chebyshev_roots(measure: Callable[[float], float], a: float, b: float, degree: int
+def chebyshev_roots(measure: Callable[[float], float], a: float, b: float, degree: int, derivative: int = 0
                     ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """The roots in [a, b] of the interpolant of ``measure`` at the ``degree`` + 1 Chebyshev
-    points of an interval around them, and those points and values: (roots, nodes, values).
+    """The roots in [a, b] of the interpolant of ``measure`` (or of its ``derivative``-th
+    derivative: a double root, where the measure touches zero without changing sign, is a root
+    of the first) at the ``degree`` + 1 Chebyshev points of an interval around them, and those
+    points and values: (roots, nodes, values).
 
     For measures that cannot be evaluated accurately close to their roots (a corrector near a
     branch point carries round-off amplified like 1 / distance): the Chebyshev points keep
@@ -176,7 +178,7 @@ def chebyshev_roots(measure: Callable[[float], float], a: float, b: float, degre
         # points (an even degree) has its middle point, in the measure's noise: zooms use an
         # odd degree, whose points straddle the centre
         order = degree if zoom == 0 or degree % 2 else degree + 1
-        roots, nodes, values, shift = _chebyshev_fit(measure, lower, upper, order)
+        roots, nodes, values, shift = _chebyshev_fit(measure, lower, upper, order, derivative)
         if best is not None and shift >= best[3]:
             break  # a narrower interval brings the points nearer the root's noise: no gain
         best = (roots, nodes, values, shift)
@@ -187,8 +189,9 @@ def chebyshev_roots(measure: Callable[[float], float], a: float, b: float, degre
     return best[0], best[1], best[2]
 
 
-def _chebyshev_fit(measure, a: float, b: float, degree: int):
-    """(roots in [a, b], nodes, values, how far the root moves when two degrees are dropped)."""
+def _chebyshev_fit(measure, a: float, b: float, degree: int, derivative: int = 0):
+    """(roots in [a, b] of the interpolant's ``derivative``-th derivative, nodes, values, how far
+    the root moves when two degrees are dropped)."""
     for order in (degree, degree + 1):
         k = np.arange(order + 1)
         nodes = 0.5 * (a + b) + 0.5 * (b - a) * np.cos(np.pi * (2 * k + 1) / (2 * (order + 1)))
@@ -197,12 +200,12 @@ def _chebyshev_fit(measure, a: float, b: float, degree: int):
         except (RuntimeError, ValueError) as error:
             raise LocationError(f"the measure cannot be evaluated on [{a:.12g}, {b:.12g}]: {error}", (a, b)) from None
         series = np.polynomial.Chebyshev.fit(nodes, values, order, domain=[a, b])
-        roots = _real_roots(series, a, b)
+        roots = _real_roots(series.deriv(derivative), a, b)
         if roots.size == 0 or np.abs(nodes[:, None] - roots[None, :]).min() > CHEBYSHEV_GUARD * (b - a):
             break
     shift = np.inf
     if roots.size == 1:
-        coarse = _real_roots(series.truncate(order - 1), a, b)
+        coarse = _real_roots(series.truncate(order - 1).deriv(derivative), a, b)
         if coarse.size:
             shift = float(np.abs(coarse - roots[0]).min())
     return roots, nodes, values, shift

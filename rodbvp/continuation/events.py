@@ -8,7 +8,8 @@ Each detector has a ``kind`` (AUTO's type), ``crossed(before, previous, new)`` a
 * :class:`BranchPoint` (BP): sign(det A) sigma_min(A) changes sign (A the bordered matrix).
 * :class:`DoubleKernel` (BP): sigma_min(A) dips without a sign change -- a symmetry-induced
   kernel of dimension two (the isotropic straight rod, the ring), where no determinant
-  changes sign; located as the minimum of sigma_min.
+  changes sign; located as the double root of det A (two singular values vanish linearly, so
+  det A ~ (delta - delta*)^2), else as the minimum of sigma_min.
 * :class:`UserEvent` (UZ): a user measure changes sign.
 * :class:`Bound` (EP): the parameter reaches a bound or the edge of the problem's domain;
   located by one corrector with the parameter held at the edge.
@@ -32,6 +33,7 @@ from rodbvp.bvp.locate import (
     DIP_DEPTH,
     LocationError,
     chebyshev_roots,
+    lagrange_weights,
     minimum_on,
     root_on,
     vanishing,
@@ -146,7 +148,18 @@ class BranchPoint:
 
 class DoubleKernel:
     """BP (kernel of dimension two or more): a V-shaped dip of sigma_min without a sign
-    change, located as its minimum over the two steps around it."""
+    change over the two steps around it.
+
+    Where two singular values of A vanish, each linearly, det A = c (delta - delta*)^2 (1 +
+    O(delta - delta*)) is analytic and touches zero: the root of the derivative of its
+    Chebyshev interpolant (:func:`~rodbvp.bvp.locate.chebyshev_roots`, BP_DEGREE + 1 correctors,
+    kept away from the singular corrector at delta*), the one where the interpolant is smallest,
+    is the double kernel, and the point there is the interpolant of the correctors, as a simple
+    BP's is.  Where that finds no vanishing singular value (a dip that is no zero, or two
+    simple branch points within the dip) the minimum of sigma_min is located instead, by Brent's
+    minimiser, which closes in on a V-shaped minimum only linearly: 34 correctors at the
+    isotropic Greenhill rod's double BP (``greenhill("clamped", ...)``, ds = 0.5), against 11.
+    """
 
     kind = "BP"
     starts_before = True
@@ -159,14 +172,16 @@ class DoubleKernel:
                 and previous.bp_test * new.bp_test > 0 and before.bp_test * previous.bp_test > 0)
 
     def locate(self, segment: Segment, before: Point | None, previous: Point, new: Point) -> list[Finding]:
-        try:
-            found = minimum_on(lambda delta: segment.at(delta).sigma_min, 0.0, segment.length,
-                               MINIMUM_SAMPLES, segment.xtol)
-            point = segment.located(found.x)
-        except (LocationError, RuntimeError) as error:
-            return [_bracketed(self.kind, before, new, error)]
-        point.ds = found.x
         references = [before, previous, new]
+        point = self._double_root(segment, previous)
+        if point is None or vanishing(point.singular_values, [ref.singular_values for ref in references]) == 0:
+            try:
+                found = minimum_on(lambda delta: segment.at(delta).sigma_min, 0.0, segment.length,
+                                   MINIMUM_SAMPLES, segment.xtol)
+                point = segment.located(found.x)
+            except (LocationError, RuntimeError) as error:
+                return [_bracketed(self.kind, before, new, error)]
+            point.ds = found.x
         dimension = vanishing(point.singular_values, [ref.singular_values for ref in references])
         if dimension == 0:
             ratio = point.sigma_min / max(ref.sigma_min for ref in references)
@@ -180,6 +195,24 @@ class DoubleKernel:
         return [Finding(point, SpecialPoint(self.kind, None, point.parameter, kernel_dimension=dimension,
                                             status=LOCATED, bracket=(before.parameter, new.parameter),
                                             test=point.sigma_min))]
+
+    @staticmethod
+    def _double_root(segment: Segment, previous: Point) -> Point | None:
+        """The point at the double root of det A on the segment (class docstring), or None when
+        its interpolant has no extremum there or a corrector fails."""
+        scale = previous.log_determinant
+        try:
+            extrema, nodes, values = chebyshev_roots(lambda delta: segment.at(delta).determinant(scale), 0.0,
+                                                     segment.length, BP_DEGREE, derivative=1)
+        except (LocationError, RuntimeError):
+            return None
+        if extrema.size == 0:
+            return None
+        delta = min(extrema, key=lambda x: abs(lagrange_weights(nodes, x) @ values))
+        try:
+            return segment.interpolated(nodes, delta)
+        except (RuntimeError, ValueError):
+            return None
 
 
 @dataclass(frozen=True)
