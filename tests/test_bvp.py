@@ -6,7 +6,7 @@ from scipy.integrate import solve_ivp
 
 from rodbvp.bc import conditions as C
 from rodbvp.bvp.critical import locate_critical
-from rodbvp.bvp.linearized import linearize
+from rodbvp.bvp.linearized import linearize, sign_fixed
 from rodbvp.bvp.problem import BoundaryValueProblem, ProblemDefinitionError
 from rodbvp.bvp.solve import ConvergenceError, solution_from_states, solve
 from rodbvp.energy.models import anisotropic_kirchhoff, isotropic_kirchhoff
@@ -214,6 +214,17 @@ def test_variational_steps_must_be_even():
     problem, (t, y, p) = clamped_helix(Helix(alpha=0.8, radius=1.0, chi3=0.7, s3=0.9))
     with pytest.raises(ValueError, match="even"):
         linearize(solution_from_states(problem, t, y, p), steps=15)
+
+
+def test_sign_fixed_null_vectors_do_not_depend_on_their_computed_sign(rng):
+    """A null vector and its negative (LAPACK returns either) get one sign: the largest
+    component positive, for vectors and for fields (a displacement of the centreline)."""
+    for shape in ((7,), (3, 11)):
+        vector = rng.standard_normal(shape)
+        fixed = sign_fixed(vector)
+        np.testing.assert_array_equal(fixed, sign_fixed(-vector))
+        assert fixed.ravel()[np.argmax(np.abs(fixed))] > 0
+        np.testing.assert_array_equal(np.abs(fixed), np.abs(vector))
 
 
 def test_exact_states_that_are_no_solution_are_flagged():

@@ -128,6 +128,16 @@ def _local_cubic(history, direction, start, step, t):
     return out
 
 
+def sign_fixed(vector: np.ndarray) -> np.ndarray:
+    """``vector`` (any shape) with the sign that makes its largest component positive.
+
+    A null vector's sign is arbitrary, and LAPACK's flips with the last bits of the matrix; the
+    largest component is the convention of scikit-learn's ``svd_flip`` (decided by round-off only
+    where two components are equally large)."""
+    flat = np.asarray(vector).ravel()
+    return vector if flat[np.argmax(np.abs(flat))] > 0 else -vector
+
+
 @dataclass(frozen=True)
 class Linearization:
     """The shooting matrix of the linearised BVP and its SVD."""

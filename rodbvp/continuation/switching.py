@@ -18,6 +18,7 @@ from collections.abc import Sequence
 
 import numpy as np
 
+from rodbvp.bvp.linearized import sign_fixed
 from rodbvp.bvp.locate import gap_dimension
 from rodbvp.bvp.problem import BoundaryValueProblem
 from rodbvp.bvp.solve import Solution
@@ -44,14 +45,11 @@ def bifurcation_direction(bp: Point, tangent: np.ndarray, scales: BranchScales, 
     A singular vector's sign is arbitrary, and LAPACK's flips with the last bits of the matrix:
     without an orientation, sense +1 of one run was sense -1 of another whose arithmetic
     differed by round-off (the two bifurcated branches of continuation_runs/pinned_helix.toml
-    and helix_family_II.toml swapped numbers).  The largest component is the convention of
-    scikit-learn's ``svd_flip``; it is decided by round-off only where two components are
-    equally large."""
+    and helix_family_II.toml swapped numbers) (:func:`~rodbvp.bvp.linearized.sign_fixed`)."""
     kernel = null_space(bp, scales, max(dimension, 1))
     transverse = kernel - np.outer(tangent, tangent @ kernel)
     u, _, _ = np.linalg.svd(transverse, full_matrices=False)
-    direction = u[:, 0]
-    return direction if direction[np.argmax(np.abs(direction))] > 0 else -direction
+    return sign_fixed(u[:, 0])
 
 
 def switch(engine, branch: Branch, point: Point, senses: Sequence[float] = (1.0, -1.0),

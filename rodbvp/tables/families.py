@@ -34,7 +34,7 @@ from dataclasses import dataclass, field, replace
 import numpy as np
 
 from rodbvp.bvp.critical import critical_points_along
-from rodbvp.bvp.linearized import Linearization, linearize
+from rodbvp.bvp.linearized import Linearization, linearize, sign_fixed
 from rodbvp.bvp.problem import T_END, T_START, BoundaryValueProblem
 from rodbvp.bvp.shape import positions
 from rodbvp.bvp.solve import solution_from_states
@@ -308,8 +308,10 @@ def first_order_mode(name: str, family: str, mode: int, alpha: float, radius: fl
     """The lowest '+'-side critical twist of ``family`` n = ``mode`` of problem ``name`` at
     ``alpha`` from the linearised problem, and its null mode as a displacement of the
     centreline: (the helix's centreline (3, points), the first-order displacement (3, points)
-    scaled to a largest length of 1, the classified critical twist).  Used to draw the
-    families' first-order shapes (the paper's Figs. 4-6): helix + epsilon x displacement."""
+    scaled to a largest length of 1 with its largest component positive (a null mode's sign
+    is arbitrary: the figures drew some shapes mirrored between regenerations), the classified
+    critical twist).  Used to draw the families' first-order shapes (the paper's Figs. 4-6):
+    helix + epsilon x displacement."""
     problem, guess, parameter = _helix_problem(name, alpha, radius, chi3, 1.0)
     tau0 = Helix(alpha=alpha, radius=radius).torsion
     limit = wavenumber_limit if wavenumber_limit is not None else (mode + 1) / radius
@@ -329,5 +331,5 @@ def first_order_mode(name: str, family: str, mode: int, alpha: float, radius: fl
         y0, dy = trivial.states(t), lin.perturbation(direction, t)
         helix = positions(problem, y0, s, nu)
         moved = first_order_change(lambda y: positions(problem, y, s, nu), y0, dy)
-        return helix, moved / np.linalg.norm(moved, axis=0).max(), located
+        return helix, sign_fixed(moved / np.linalg.norm(moved, axis=0).max()), located
     raise ValueError(f"no critical twist of family {family} n = {mode} found for problem ({name}) at alpha = {alpha:.6g}")
