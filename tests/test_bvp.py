@@ -6,7 +6,8 @@ from scipy.integrate import solve_ivp
 
 from rodbvp.bc import conditions as C
 from rodbvp.bvp.critical import locate_critical
-from rodbvp.bvp.linearized import linearize, sign_fixed
+from rodbvp.bvp.critical import critical_points_along
+from rodbvp.bvp.linearized import StepsError, linearize, sign_fixed
 from rodbvp.bvp.problem import BoundaryValueProblem, ProblemDefinitionError
 from rodbvp.bvp.solve import ConvergenceError, solution_from_states, solve
 from rodbvp.energy.models import anisotropic_kirchhoff, isotropic_kirchhoff
@@ -211,9 +212,14 @@ def test_extrapolated_shooting_matrix_converges_at_fifth_order():
 
 
 def test_variational_steps_must_be_even():
+    """Odd steps are refused where they are given, also by the critical-point scan (whose
+    trials' ValueErrors mean "undefined here": odd steps had made every point unconfirmed)."""
     problem, (t, y, p) = clamped_helix(Helix(alpha=0.8, radius=1.0, chi3=0.7, s3=0.9))
-    with pytest.raises(ValueError, match="even"):
+    with pytest.raises(StepsError, match="even"):
         linearize(solution_from_states(problem, t, y, p), steps=15)
+    helix_problem, guess = force_axis_problem(Helix(alpha=np.pi / 4, chi3=2 / 3, s3=1.0), "a")
+    with pytest.raises(StepsError, match="even"):
+        critical_points_along(helix_problem, "s3", np.linspace(1.5, 2.0, 5), guess[0], steps=1001)
 
 
 def test_sign_fixed_null_vectors_do_not_depend_on_their_computed_sign(rng):

@@ -11,7 +11,7 @@ import numpy as np
 import pytest
 
 from rodbvp.bvp.critical import CriticalLocationError, critical_points_along, locate_critical, trivial_linearization
-from rodbvp.bvp.locate import CONFIRM_RATIO, root_on, vanishing
+from rodbvp.bvp.locate import CONFIRM_RATIO, double_root, root_on, vanishing
 from rodbvp.bvp.solve import Solution, solution_from_states, solve
 from rodbvp.continuation import (
     Continuation,
@@ -19,6 +19,7 @@ from rodbvp.continuation import (
     Stop,
 )
 from rodbvp.continuation.events import BranchPoint
+from rodbvp.continuation.analysis import kernel_dimension, null_space
 from rodbvp.continuation.points import LOCATED, UNCONFIRMED, BranchScales
 from rodbvp.continuation.step import step_offset
 from rodbvp.exact.helix import Helix
@@ -271,6 +272,21 @@ def test_a_root_hit_exactly_is_kept():
     assert found.x == pytest.approx(root, abs=1e-9)
 
 
+@pytest.mark.parametrize("measure, expected", [
+    (lambda x: (x - 0.3) ** 2 * (1 + x), [0.3]),  # touches zero: the double root
+    (lambda x: (x - 0.3) * (x - 0.31) * (1 + x), [0.3, 0.31]),  # crosses twice: two simple roots
+    (lambda x: (x - 0.3) ** 2 * np.exp(-4 * x), None),  # a maximum at 0.8 too: not trusted
+])
+def test_double_root_touches_or_crosses(measure, expected):
+    """The dip of a measure positive at both ends, against closed forms: a double root, two
+    simple roots close together, or no verdict where its interpolant has a second extremum."""
+    found = double_root(measure, 0.0, 1.0, 10, outside=1.0)
+    if expected is None:
+        assert found is None
+        return
+    np.testing.assert_allclose(found[0], expected, atol=1e-12)
+
+
 def test_locate_critical_explains_a_bracket_without_a_critical_point():
     """Regression: scipy's "f(a) and f(b) must have different signs" for a monotone bracket,
     and an SVD failure next to the zero of the force, reached the user raw."""
@@ -363,6 +379,38 @@ def test_a_start_on_a_branch_point_leaves_along_the_helix():
     for point in branch.points:
         helix = Helix(alpha=alpha, s3=point.parameter)
         assert abs(point.solution.nu - helix.tension) <= LOADS_RTOL * max(1.0, abs(helix.tension))
+
+
+def test_a_start_next_to_a_branch_point_is_a_regular_start():
+    """1e-3 above the double root of test_a_start_on_a_branch_point_leaves_along_the_helix the
+    smallest singular value (~1e-5 of the others) lies far above the shooting matrix's error:
+    no kernel, no warning, and the tangent is the null vector, which the first step follows."""
+    alpha = np.pi / 4
+    s3 = 2 * Helix(alpha=alpha, s3=0.0).torsion + 1e-3
+    problem, guess = force_axis_problem(Helix(alpha=alpha, s3=s3), "c")
+    engine = Continuation(problem, "s3", ContinuationSettings(ds=0.1, ds_max=0.3, max_steps=2))
+    branch = engine.run(engine.start_point(guess))
+    assert not any("is a branch point" in warning for warning in branch.warnings)
+    first, second = branch.points[:2]
+    assert np.arccos(min(1.0, first.tangent @ second.tangent)) < 0.05
+
+
+def test_a_kernel_keeps_the_direction_it_is_given():
+    """On a kernel plane (the double root s3 = 2 tau0 of problem (c) at alpha = pi/4) the
+    tangent is the projection of the previous tangent onto it: a point re-analysed from its own
+    tangent (as the accuracy policy re-analyses a re-solved start) keeps it, where the null
+    vector alone is any unit vector of the plane."""
+    alpha = np.pi / 4
+    problem, guess = force_axis_problem(Helix(alpha=alpha, s3=2 * Helix(alpha=alpha, s3=0.0).torsion), "c")
+    engine = Continuation(problem, "s3", ContinuationSettings())
+    start = engine.start_point(guess)
+    scales = BranchScales.of(start)
+    first = engine.analyse(start, None, scales)
+    assert kernel_dimension(first.linearization, scales) == 1
+    tilted = first.tangent + 0.3 * null_space(first, scales, 1)[:, 0]
+    tilted /= np.linalg.norm(tilted)
+    again = engine.analyse(start, tilted, scales)
+    np.testing.assert_allclose(again.tangent, tilted, atol=1e-8)
 
 
 def test_nearly_straight_helix_keeps_to_the_helix_under_the_accuracy_policy():

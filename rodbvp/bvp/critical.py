@@ -2,10 +2,14 @@
 
 For a family of solutions u(lambda) (e.g. the helix branch in the twist), the smallest
 singular value of the shooting matrix vanishes at branch points and folds.  A simple zero
-changes the sign of sign(det M) sigma_min and is found as a root; a symmetry-induced double
-kernel (the isotropic straight rod, the ring) leaves the sign unchanged, and is found as the
-minimum of sigma_min (which is V-shaped there, so the minimum is located to the precision of
-the parameter, not its square root).  Both go through the one locator of
+changes the sign of sign(det M) sigma_min and is found as a root; a double root -- a
+symmetry-induced kernel of dimension two (the isotropic straight rod, the ring), or a
+determinant that touches zero (the double roots of docs/ERRATA.md E13) -- leaves the sign
+unchanged, and det M ~ (lambda - lambda*)^2 there: it is found as the root of the derivative
+of det M's Chebyshev interpolant, else as the minimum of sigma_min (which is V-shaped at a
+double kernel but quadratic at a touching determinant, where a minimum is only located to the
+square root of the measure's precision: 8.1e-8 at the II n = 1 double root of problem (c) at
+alpha = pi/4, against 2.1e-13 from the interpolant).  Both go through the one locator of
 :mod:`rodbvp.bvp.locate`, and a located point is confirmed, and its kernel dimension counted,
 by the singular values that vanish against their values at the bracket's ends
 (:func:`~rodbvp.bvp.locate.vanishing`) -- a scale of the problem itself, not sigma_max.
@@ -18,8 +22,17 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from rodbvp.bvp.linearized import DEFAULT_STEPS, Linearization, linearize
-from rodbvp.bvp.locate import CONFIRM_RATIO, DIP_DEPTH, LocationError, minimum_on, root_on, vanishing
+from rodbvp.bvp.linearized import DEFAULT_STEPS, Linearization, check_steps, linearize
+from rodbvp.bvp.locate import (
+    CONFIRM_RATIO,
+    DIP_DEPTH,
+    Located,
+    LocationError,
+    double_root,
+    minimum_on,
+    root_on,
+    vanishing,
+)
 from rodbvp.bvp.problem import T_END, T_START, BoundaryValueProblem
 from rodbvp.bvp.solve import solution_from_states
 
@@ -27,12 +40,15 @@ from rodbvp.bvp.solve import solution_from_states
 LOCATION_RTOL = 1e-12
 #: Samples of sigma_min that bracket a minimum before Brent's minimiser refines it.
 BRACKET_SAMPLES = 9
+#: Degree of the Chebyshev interpolant of det M whose derivative's root is a double root (the
+#: continuation's BP_DEGREE; the linearised determinant is analytic in the parameter).
+DOUBLE_ROOT_DEGREE = 10
 #: Mesh of the trivial solutions linearised by :func:`critical_points_along` (they are exact on
 #: any mesh in the layouts that fit their symmetry; the linearisation has its own fine grid).
 DEFAULT_MESH = 41
 #: Runge-Kutta steps of the scan in :func:`critical_points_along`: it needs the sign of the
-#: determinant and the dips of sigma_min only; 400 steps leave the exponent error
-#: (h |QL|)^4 / 5! < 1e-6 for |QL| <= 25 (modes up to QL/2 = 10.9 of the helix tables).
+#: determinant and the dips of sigma_min only; 400 steps (extrapolated) leave e^(QL t) over the
+#: rod 1.8e-7 off for |QL| = 25 (3.2e-6 plain; modes up to QL/2 = 10.9 of the helix tables).
 SCAN_STEPS = 400
 
 
@@ -47,7 +63,7 @@ class CriticalPoint:
     value: float
     smallest: float
     kernel_dimension: int
-    kind: str  # "simple" (sign change), "double" (minimum of sigma_min) or "unconfirmed"
+    kind: str  # "simple" (sign change), "double" (a double root, no sign change) or "unconfirmed"
 
 
 def locate_critical(linearization_at: Callable[[float], Linearization], lower: float, upper: float,
@@ -62,7 +78,7 @@ def locate_critical(linearization_at: Callable[[float], Linearization], lower: f
         The bracket.
     kernel_dimension : int, optional
         1: a simple zero is expected (a sign change of sign(det M) sigma_min is required);
-        2 or more: a minimum of sigma_min; None: whichever the bracket shows.
+        2 or more: a double root (no sign change); None: whichever the bracket shows.
 
     Returns
     -------
@@ -103,7 +119,9 @@ def locate_critical(linearization_at: Callable[[float], Linearization], lower: f
                             fa=lo.signed_smallest, fb=hi.signed_smallest)
             kind = "simple"
         else:
-            found = minimum_on(lambda x: at(x).smallest, lower, upper, BRACKET_SAMPLES, xtol)
+            found = _double_root(at, lower, upper, lo)
+            if found is None:
+                found = minimum_on(lambda x: at(x).smallest, lower, upper, BRACKET_SAMPLES, xtol)
             kind = "double"
     except LocationError as error:
         raise CriticalLocationError(f"{error}; move or widen the bracket") from None
@@ -119,12 +137,37 @@ def locate_critical(linearization_at: Callable[[float], Linearization], lower: f
     return CriticalPoint(found.x, lin.smallest, dimension, kind)
 
 
+def _determinant(lin: Linearization, log_scale: float) -> float:
+    """det M / exp(log_scale) of a square shooting matrix."""
+    sign, log_det = np.linalg.slogdet(lin.matrix)
+    return float(sign * np.exp(log_det - log_scale))
+
+
+def _double_root(at: Callable[[float], Linearization], lower: float, upper: float,
+                 reference: Linearization) -> Located | None:
+    """The double root of det M on [lower, upper] (module docstring,
+    :func:`~rodbvp.bvp.locate.double_root`), or None (none found there, or a matrix that is not
+    square)."""
+    if reference.matrix.shape[0] != reference.matrix.shape[1]:
+        return None
+    sign, scale = np.linalg.slogdet(reference.matrix)
+    try:
+        found = double_root(lambda x: _determinant(at(x), scale), lower, upper, DOUBLE_ROOT_DEGREE, sign)
+    except LocationError:
+        return None
+    if found is None or found[0].size != 1:  # none, or two simple roots: the minimum is searched
+        return None
+    x = float(found[0][0])
+    return Located(x, at(x).smallest, (lower, upper))
+
+
 def trivial_linearization(problem: BoundaryValueProblem, parameter: str, mesh: np.ndarray,
                           steps: int = DEFAULT_STEPS) -> Callable[[float], Linearization]:
     """parameter value -> the linearised problem about ``problem``'s trivial solution there
     (``problem.trivial``: the helix, straight rod or ring of that twist), on ``mesh``."""
     if problem.trivial is None:
         raise CriticalLocationError(f"{problem.name} knows no trivial branch to linearise about")
+    check_steps(steps)  # here, not at every trial (whose ValueErrors mean "undefined there")
 
     def at(value: float) -> Linearization:
         held = problem.with_parameters(**{parameter: value})

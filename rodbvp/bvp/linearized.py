@@ -35,9 +35,11 @@ from rodbvp.bvp.problem import T_END, T_START
 from rodbvp.bvp.solve import Solution
 
 #: Runge-Kutta steps of the variational integration, extrapolated with half as many (module
-#: docstring; error ~ (L h |A|)^5): as accurate as the 4000 plain steps it replaces (6.8e-12
-#: against 6e-12 on the straight elastica at P L^2/B = 97).
-DEFAULT_STEPS = 1000
+#: docstring; error ~ (L h |A|)^5), closer to converged than the 4000 plain steps it replaces
+#: at half their Jacobian points (against 16000 extrapolated steps: straight elastica at P L^2/B
+#: = 97.7 2.2e-13 against 6.2e-12; helices at alpha = pi/4 and pi/64, s3 = 3.6, 7.3e-13 and
+#: 1.1e-11 against 6.2e-12 and 7.3e-11; 1000 extrapolated steps fall short on the last, 3.6e-10).
+DEFAULT_STEPS = 2000
 #: Richardson's divisor for the classical Runge-Kutta scheme (order 4) between N and N/2 steps.
 RICHARDSON_DIVISOR = 2.0 ** 4 - 1.0
 
@@ -138,6 +140,17 @@ def sign_fixed(vector: np.ndarray) -> np.ndarray:
     return vector if flat[np.argmax(np.abs(flat))] > 0 else -vector
 
 
+class StepsError(ValueError):
+    """A number of Runge-Kutta steps the extrapolated integration cannot take."""
+
+
+def check_steps(steps: int) -> None:
+    """Refuse a number of variational steps that is not even and >= 2 (:class:`StepsError`)."""
+    if isinstance(steps, bool) or not isinstance(steps, (int, np.integer)) or steps < 2 or steps % 2:
+        raise StepsError(f"the variational integration takes an even number of Runge-Kutta steps >= 2 (it is "
+                         f"extrapolated with half as many), got {steps!r}")
+
+
 @dataclass(frozen=True)
 class Linearization:
     """The shooting matrix of the linearised BVP and its SVD."""
@@ -149,6 +162,10 @@ class Linearization:
     #: Mesh t of the variational solution and X(t) (len(t), n, n + k), when recorded.
     t: np.ndarray | None = None
     history: np.ndarray | None = None
+    #: The error estimate of the matrix before extrapolation (the N- and N/2-step difference
+    #: over 2^4 - 1, through the end conditions): a bound, orders above the extrapolated
+    #: matrix's own error, below which a singular value is indistinguishable from zero.
+    truncation: np.ndarray | None = None
 
     def perturbation(self, direction: np.ndarray, t: np.ndarray) -> np.ndarray:
         """delta y(t) = X(t) direction of the linearised solution for an initial
@@ -156,7 +173,7 @@ class Linearization:
         if self.history is None:
             raise ValueError("linearize(..., record=True) is needed for perturbation()")
         # cubic interpolation errs like the Runge-Kutta solution it interpolates (~h^4 |X''''|,
-        # h^4 = 1e-12 at DEFAULT_STEPS, 2.6e-10 at the continuation's 250 detection steps);
+        # h^4 = 6e-14 at DEFAULT_STEPS, 1.6e-11 at the continuation's 500 detection steps);
         # linear interpolation (~h^2) would add more than either
         step = (self.t[-1] - self.t[0]) / (self.t.size - 1)
         return _local_cubic(self.history, np.ascontiguousarray(direction, dtype=float), float(self.t[0]), step,
@@ -216,9 +233,7 @@ def linearize(solution: Solution, steps: int = DEFAULT_STEPS, record: bool = Fal
     >>> lin.matrix.shape, bool(lin.smallest > 1e-3)
     ((9, 9), True)
     """
-    if steps < 2 or steps % 2:
-        raise ValueError(f"the variational integration takes an even number of Runge-Kutta steps >= 2 (it "
-                         f"is extrapolated with half as many), got {steps}")
+    check_steps(steps)
     problem = solution.problem
     t = np.linspace(T_START, T_END, 2 * steps + 1)
     y = solution(t)
@@ -227,7 +242,8 @@ def linearize(solution: Solution, steps: int = DEFAULT_STEPS, record: bool = Fal
     h = (T_END - T_START) / steps
     X, history = _rk4_linear(jac_y, jac_p, h, record, 1)
     X_half, _ = _rk4_linear(jac_y, jac_p, 2.0 * h, False, 2)
-    X = X + (X - X_half) / RICHARDSON_DIVISOR
+    correction = (X - X_half) / RICHARDSON_DIVISOR
+    X = X + correction
     n = problem.equations.layout.n
     full = problem.full_parameters(solution.p)
     _, ja, jb, jp = problem.evaluate_bc(y[:, 0], y[:, -1], full)
@@ -237,7 +253,8 @@ def linearize(solution: Solution, steps: int = DEFAULT_STEPS, record: bool = Fal
         raise ValueError(f"{problem.name}: the linearised problem is not finite along this solution (the "
                          "equations are singular on it, e.g. |F| = 0 in the cylindrical formulation, where "
                          "the force axis is undefined)")
+    truncation = jb @ correction
     _, sigma, vt = np.linalg.svd(matrix)
     if record:
-        return Linearization(matrix, sigma, vt, n, t[::2], history)
-    return Linearization(matrix, sigma, vt, n)
+        return Linearization(matrix, sigma, vt, n, t[::2], history, truncation)
+    return Linearization(matrix, sigma, vt, n, truncation=truncation)

@@ -32,6 +32,10 @@ CHEBYSHEV_GUARD = 1e-3
 #: points an order inside 1e-8 relative), and the interval is narrowed at most this many times.
 CHEBYSHEV_RTOL = 2e-9
 CHEBYSHEV_ZOOMS = 3
+#: A measure at its double root, relative to its largest value at the Chebyshev points, within
+#: which it touches zero (det A: 9.5e-15 at the isotropic Greenhill rod's double kernel); of the
+#: sign opposite to the measure's elsewhere and larger, it crosses zero twice (:func:`double_root`).
+DOUBLE_ROOT_RTOL = 1e-10
 #: A singular value at a located singular point vanishes when it is below this fraction of
 #: its values at the reference points around it (:func:`vanishing`).
 CONFIRM_RATIO = 1e-4
@@ -187,6 +191,32 @@ def chebyshev_roots(measure: Callable[[float], float], a: float, b: float, degre
         width = 0.25 * (upper - lower)
         lower, upper = max(a, roots[0] - 0.5 * width), min(b, roots[0] + 0.5 * width)
     return best[0], best[1], best[2]
+
+
+def double_root(measure: Callable[[float], float], a: float, b: float, degree: int, outside: float
+                ) -> tuple[np.ndarray, np.ndarray] | None:
+    """Where in [a, b] a ``measure`` that has the sign of ``outside`` at both ends and dips
+    towards zero between them reaches it: (roots, Chebyshev points), or None.
+
+    * Its double root, where it touches zero: the root of the derivative of its Chebyshev
+      interpolant (:func:`chebyshev_roots`), one root;
+    * or, where the interpolant there has the sign opposite to ``outside`` beyond
+      DOUBLE_ROOT_RTOL of its largest value, the measure crosses zero twice (two simple roots
+      close together): the interpolant's own roots on either side of the extremum;
+    * None where the interpolant has no extremum or more than one in [a, b] (its fit was then
+      neither zoomed nor trusted)."""
+    extrema, nodes, values = chebyshev_roots(measure, a, b, degree, derivative=1)
+    if extrema.size != 1:
+        return None
+    x = float(extrema[0])
+    bottom = float(lagrange_weights(nodes, x) @ values)
+    if not (bottom * outside < 0 and abs(bottom) > DOUBLE_ROOT_RTOL * np.abs(values).max()):
+        return np.array([x]), nodes
+    # the crossings next to the extremum, one on each side (the interpolant may swing through
+    # zero again between an end and the Chebyshev point next to it, where the measure does not)
+    crossings = _real_roots(np.polynomial.Chebyshev.fit(nodes, values, nodes.size - 1, domain=[a, b]), a, b)
+    left, right = crossings[crossings < x], crossings[crossings > x]
+    return (np.array([left.max(), right.min()]), nodes) if left.size and right.size else None
 
 
 def _chebyshev_fit(measure, a: float, b: float, degree: int, derivative: int = 0):

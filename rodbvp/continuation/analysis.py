@@ -5,9 +5,10 @@ short) the shooting matrix M (c x (c+1), :func:`~rodbvp.bvp.linearized.linearize
 the branch's scaled coordinates v = W u.  Then
 
 * the tangent is the null vector of M (its last right singular vector), oriented along
-  the previous tangent (or by the requested sense of the parameter at a start).  A start on a
-  branch point has a kernel plane (a second singular value vanishes): there the tangent is the
-  direction of the plane in which the parameter moves fastest (:func:`start_tangent`);
+  the previous tangent (or by the requested sense of the parameter at a start).  On a branch
+  point M has a kernel plane (a second singular value vanishes, :func:`kernel_dimension`):
+  there the tangent is the direction of the plane nearest the previous tangent, or at a start
+  the one in which the parameter moves fastest (:func:`kernel_tangent`);
 * the fold test is the tangent's parameter component (it changes sign at an LP);
 * the branch-point test is sign(det A) sigma_min(A) for the bordered matrix A = [M; tangent],
   which is regular at folds and singular at branch points, where its sign changes (a simple
@@ -24,10 +25,13 @@ from collections.abc import Callable, Mapping
 
 import numpy as np
 
-from rodbvp.bvp.linearized import linearize
-from rodbvp.bvp.locate import gap_dimension
+from rodbvp.bvp.linearized import Linearization, linearize
 from rodbvp.bvp.solve import Solution
 from rodbvp.continuation.points import BranchScales, Point
+
+#: A singular value of the scaled shooting matrix within this factor of the matrix's error
+#: estimate (before extrapolation; at least round-off) is zero (:func:`kernel_dimension`).
+KERNEL_NOISE = 10.0
 
 
 def oriented(vector: np.ndarray, previous: np.ndarray | None, orientation: float = 1.0) -> np.ndarray:
@@ -38,46 +42,57 @@ def oriented(vector: np.ndarray, previous: np.ndarray | None, orientation: float
     return vector * orientation * np.sign(vector[-1] or 1.0)
 
 
-def kernel_plane(singular_values: np.ndarray) -> bool:
-    """Whether the scaled shooting matrix (c x (c + 1), singular values largest first) has a
-    kernel of dimension two: its smallest singular value lies a gap of CONFIRM_RATIO below the
-    next (:func:`~rodbvp.bvp.locate.gap_dimension`) -- a branch point."""
-    return gap_dimension(singular_values, largest=1) > 0
+def kernel_dimension(linearization: Linearization, scales: BranchScales) -> int:
+    """How many singular values of the scaled shooting matrix (c x (c + 1), whose null vector
+    is the tangent) are indistinguishable from zero: within KERNEL_NOISE times the matrix's error
+    estimate (:attr:`~rodbvp.bvp.linearized.Linearization.truncation`, at least round-off).  0 at
+    a regular point, however near a branch point (there the smallest singular value is
+    ~ distance x slope, far above that noise); 1 on a branch point (a kernel plane), 2 on a
+    double kernel."""
+    scaled = linearization.matrix / scales.weights
+    sigma = np.linalg.svd(scaled, compute_uv=False)
+    truncation = linearization.truncation
+    error = np.linalg.norm(truncation / scales.weights, 2) if truncation is not None else 0.0
+    noise = KERNEL_NOISE * max(error, np.finfo(float).eps * sigma[0])
+    return int(np.count_nonzero(sigma <= noise))
 
 
-def start_tangent(singular_values: np.ndarray, right_vectors: np.ndarray, orientation: float) -> np.ndarray:
-    """The tangent at a start, where no previous tangent orients it: the null vector of the
-    scaled shooting matrix, its parameter component of the sign of ``orientation``; on a kernel
-    plane (a start on a branch point, :func:`kernel_plane`) the unit vector of the plane along
-    which the parameter moves fastest, the projection of the parameter's axis onto it: at a
-    symmetry-breaking bifurcation from a trivial branch (a helix, a straight rod) the trivial
-    branch's tangent, the bifurcation mode leaving the parameter unchanged.  Without this the
-    null vector would be any unit vector of the plane, set by the round-off and the
-    Runge-Kutta error of the shooting matrix (problem (c) at alpha = pi/4 started at its double
-    root s3 = 2 tau0 turned by 0.6 rad in its first step, ``docs/ERRATA.md`` E13)."""
-    if not kernel_plane(singular_values):
-        return oriented(right_vectors[-1], None, orientation)
-    plane = right_vectors[-2:]
-    along = plane.T @ plane[:, -1]
+def kernel_tangent(right_vectors: np.ndarray, dimension: int, reference: np.ndarray) -> np.ndarray:
+    """The tangent on a kernel of ``dimension`` + 1 (the last right singular vectors, rows): the
+    projection of ``reference`` onto it, normalised and oriented along it.  On a kernel the null
+    vector is any unit vector of it, set by round-off and the Runge-Kutta error; the projection
+    of the previous tangent (or, at a start, of the parameter's axis) is the direction of the
+    kernel nearest it.  At a start that is the direction along which the parameter moves
+    fastest: not the trivial branch's tangent where the bifurcation mode leans on it (0.22 rad
+    off at problem (c)'s double root s3 = 2 tau0 at alpha = pi/4, docs/ERRATA.md E13, whose first
+    corrector still lands on the helix), and without it the first step there turned by 0.6 rad
+    and the branch ended at ds_min."""
+    kernel = right_vectors[-(dimension + 1):]
+    along = kernel.T @ (kernel @ reference)
     norm = np.linalg.norm(along)
-    if norm == 0.0:  # the parameter is fixed along the whole plane: no direction is preferred
-        return oriented(right_vectors[-1], None, orientation)
-    return oriented(along / norm, None, orientation)
+    if norm <= np.finfo(float).eps * np.linalg.norm(reference):  # the reference is normal to the kernel
+        return oriented(right_vectors[-1], reference)
+    return along / norm
 
 
 def analyse(solution: Solution, scales: BranchScales, variational_steps: int,
             previous_tangent: np.ndarray | None = None, orientation: float = 1.0,
             events: Mapping[str, Callable[[Solution], float]] | None = None, record: bool = True) -> Point:
     """The :class:`Point` of a solution of the extended problem: tangent (oriented along
-    ``previous_tangent``, or by ``orientation`` without one: :func:`start_tangent`), test
-    functions, events, and (with
+    ``previous_tangent``, or by ``orientation`` without one; on a kernel, :func:`kernel_tangent`),
+    test functions, events, and (with
     ``record``) the recorded variational solution (the predictor's perturbation; the trials
     that locate a special point need only the test functions)."""
     lin = linearize(solution, steps=variational_steps, record=record)
     scaled = lin.matrix / scales.weights
-    _, singular_values, vt = np.linalg.svd(scaled)
-    if previous_tangent is None:
-        tangent = start_tangent(singular_values, vt, orientation)
+    _, _, vt = np.linalg.svd(scaled)
+    dimension = kernel_dimension(lin, scales)
+    if dimension:
+        reference = previous_tangent
+        if reference is None:
+            reference = np.zeros(vt.shape[0])
+            reference[-1] = orientation
+        tangent = kernel_tangent(vt, dimension, reference)
     else:
         tangent = oriented(vt[-1], previous_tangent, orientation)
     bordered = np.vstack([scaled, tangent])

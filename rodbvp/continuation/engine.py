@@ -38,7 +38,7 @@ import numpy as np
 from rodbvp.bvp.problem import BoundaryValueProblem
 from rodbvp.bvp.solve import Solution, solve
 from rodbvp.continuation.accuracy import meet_accuracy, next_tolerance
-from rodbvp.continuation.analysis import analyse, kernel_plane
+from rodbvp.continuation.analysis import analyse, kernel_dimension
 from rodbvp.continuation.arclength import ArclengthProblem, continuation_problem, point_vector
 from rodbvp.continuation.branch import BranchWriter, load_branch, load_solution, read_points
 from rodbvp.continuation.events import Bound, BranchPoint, DoubleKernel, Finding, Fold, user_events
@@ -194,8 +194,7 @@ class Continuation:
         first.tol = self.settings.tol
         for watcher in self._watchers:
             watcher.started(branch)
-        if initial_tangent is None and kernel_plane(np.linalg.svd(first.linearization.matrix / scales.weights,
-                                                                  compute_uv=False)):
+        if initial_tangent is None and kernel_dimension(first.linearization, scales):
             self.warn(branch, f"the start {self.parameter} = {first.parameter:.10g} is a branch point (the linearised "
                               "problem has a kernel plane there): the branch leaves along the direction of the plane "
                               "in which the parameter moves fastest; start a little away from it to locate it and "

@@ -33,7 +33,7 @@ from rodbvp.bvp.locate import (
     DIP_DEPTH,
     LocationError,
     chebyshev_roots,
-    lagrange_weights,
+    double_root,
     minimum_on,
     root_on,
     vanishing,
@@ -91,6 +91,24 @@ def _root(kind: str, segment: Segment, previous: Point, new: Point, measure: Cal
     return _located(kind, point, previous, new, measure(point), event)
 
 
+def _confirmed(kind: str, point: Point, references: list[Point], bracket: tuple[float, float]) -> Finding:
+    """The finding of a root of the BP test located at ``point``: confirmed, with its kernel
+    dimension, where singular values vanish against their values at the ``references``; else
+    kept "unconfirmed" with its numbers (module docstring)."""
+    dimension = vanishing(point.singular_values, [ref.singular_values for ref in references])
+    if dimension == 0:
+        ratio = point.sigma_min / max(ref.sigma_min for ref in references)
+        message = (f"detected, not confirmed: the BP test changes sign between {bracket[0]:.10g} and "
+                   f"{bracket[1]:.10g}, but sigma_min = {point.sigma_min:.3e} at the root {point.parameter:.10g} "
+                   f"is {ratio:.2e} of its value at the neighbours (> {CONFIRM_RATIO:g}): a sign change without a "
+                   "singular point")
+        return Finding(None, SpecialPoint(kind, None, point.parameter, status=UNCONFIRMED, bracket=bracket,
+                                          test=point.bp_test, message=message))
+    point.kernel_dimension = dimension
+    return Finding(point, SpecialPoint(kind, None, point.parameter, kernel_dimension=dimension, status=LOCATED,
+                                       bracket=bracket, test=point.bp_test))
+
+
 class Fold:
     """LP: the parameter component of the tangent changes sign."""
 
@@ -127,23 +145,8 @@ class BranchPoint:
             return [_bracketed(self.kind, previous, new, error)]
         if roots.size == 0:
             return [_bracketed(self.kind, previous, new, "the interpolant of the BP test has no root on the segment")]
-        findings = []
-        for delta in roots:
-            point = segment.interpolated(nodes, delta)
-            dimension = vanishing(point.singular_values, [previous.singular_values, new.singular_values])
-            if dimension == 0:
-                ratio = point.sigma_min / max(previous.sigma_min, new.sigma_min)
-                message = (f"detected, not confirmed: the BP test changes sign between {previous.parameter:.10g} "
-                           f"and {new.parameter:.10g}, but sigma_min = {point.sigma_min:.3e} at the root "
-                           f"{point.parameter:.10g} is {ratio:.2e} of its value at the neighbours "
-                           f"(> {CONFIRM_RATIO:g}): a sign change without a singular point")
-                findings.append(Finding(None, SpecialPoint(self.kind, None, point.parameter, status=UNCONFIRMED,
-                                                           bracket=bracket, test=point.bp_test, message=message)))
-                continue
-            point.kernel_dimension = dimension
-            findings.append(Finding(point, SpecialPoint(self.kind, None, point.parameter, kernel_dimension=dimension,
-                                                        status=LOCATED, bracket=bracket, test=point.bp_test)))
-        return findings
+        return [_confirmed(self.kind, segment.interpolated(nodes, delta), [previous, new], bracket)
+                for delta in roots]
 
 
 class DoubleKernel:
@@ -154,11 +157,13 @@ class DoubleKernel:
     O(delta - delta*)) is analytic and touches zero: the root of the derivative of its
     Chebyshev interpolant (:func:`~rodbvp.bvp.locate.chebyshev_roots`, BP_DEGREE + 1 correctors,
     kept away from the singular corrector at delta*), the one where the interpolant is smallest,
-    is the double kernel, and the point there is the interpolant of the correctors, as a simple
-    BP's is.  Where that finds no vanishing singular value (a dip that is no zero, or two
-    simple branch points within the dip) the minimum of sigma_min is located instead, by Brent's
-    minimiser, which closes in on a V-shaped minimum only linearly: 34 correctors at the
-    isotropic Greenhill rod's double BP (``greenhill("clamped", ...)``, ds = 0.5), against 11.
+    is the double kernel (:func:`~rodbvp.bvp.locate.double_root`), and the point there is the
+    interpolant of the correctors, as a simple BP's is.  Where the interpolant crosses zero twice
+    instead, the dip holds two simple branch points close together: its two roots.  Where the
+    interpolant has no single extremum on the segment, or no singular value vanishes at it (a
+    dip that is no zero), the minimum of sigma_min is located instead, by Brent's minimiser, which closes in on a V-shaped minimum only linearly: 34
+    correctors at the isotropic Greenhill rod's double BP (``greenhill("clamped", ...)``,
+    ds = 0.5), against 11.
     """
 
     kind = "BP"
@@ -173,7 +178,11 @@ class DoubleKernel:
 
     def locate(self, segment: Segment, before: Point | None, previous: Point, new: Point) -> list[Finding]:
         references = [before, previous, new]
-        point = self._double_root(segment, previous)
+        points = self._double_root(segment, previous)
+        bracket = (before.parameter, new.parameter)
+        if len(points) == 2:  # det A crosses zero twice: two simple branch points
+            return [_confirmed(self.kind, point, references, bracket) for point in points]
+        point = points[0] if points else None
         if point is None or vanishing(point.singular_values, [ref.singular_values for ref in references]) == 0:
             try:
                 found = minimum_on(lambda delta: segment.at(delta).sigma_min, 0.0, segment.length,
@@ -197,22 +206,20 @@ class DoubleKernel:
                                             test=point.sigma_min))]
 
     @staticmethod
-    def _double_root(segment: Segment, previous: Point) -> Point | None:
-        """The point at the double root of det A on the segment (class docstring), or None when
-        its interpolant has no extremum there or a corrector fails."""
+    def _double_root(segment: Segment, previous: Point) -> list[Point]:
+        """The point at the double root of det A on the segment, or the two where it crosses
+        zero twice (class docstring, :func:`~rodbvp.bvp.locate.double_root`); none when its
+        interpolant has no single extremum there or a corrector fails."""
         scale = previous.log_determinant
         try:
-            extrema, nodes, values = chebyshev_roots(lambda delta: segment.at(delta).determinant(scale), 0.0,
-                                                     segment.length, BP_DEGREE, derivative=1)
-        except (LocationError, RuntimeError):
-            return None
-        if extrema.size == 0:
-            return None
-        delta = min(extrema, key=lambda x: abs(lagrange_weights(nodes, x) @ values))
-        try:
-            return segment.interpolated(nodes, delta)
-        except (RuntimeError, ValueError):
-            return None
+            found = double_root(lambda delta: segment.at(delta).determinant(scale), 0.0, segment.length, BP_DEGREE,
+                                previous.bp_test)
+            if found is None:
+                return []
+            roots, nodes = found
+            return [segment.interpolated(nodes, delta) for delta in roots]
+        except (LocationError, RuntimeError, ValueError):
+            return []
 
 
 @dataclass(frozen=True)

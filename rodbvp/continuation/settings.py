@@ -12,6 +12,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from rodbvp.bvp.linearized import StepsError, check_steps
 from rodbvp.bvp.solve import DEFAULT_MAX_NODES, Solution
 
 #: Variational steps per point along a branch (see ContinuationSettings.variational_steps),
@@ -115,15 +116,16 @@ class ContinuationSettings:
         if not self.ds_min <= self.ds <= self.ds_max:
             raise SettingsError(f"step sizes must satisfy ds_min <= ds <= ds_max, got ds_min = {self.ds_min}, "
                                 f"ds = {self.ds}, ds_max = {self.ds_max}")
-        for name in ("max_steps", "max_nodes", "easy_iterations", "variational_steps", "detection_steps"):
+        for name in ("max_steps", "max_nodes", "easy_iterations"):
             value = getattr(self, name)
             if not isinstance(value, int) or isinstance(value, bool) or value < (0 if name == "easy_iterations" else 1):
                 raise SettingsError(f"{name} must be a whole number >= {0 if name == 'easy_iterations' else 1}, "
                                     f"got {value!r}")
         for name in ("variational_steps", "detection_steps"):
-            if getattr(self, name) % 2:
-                raise SettingsError(f"{name} must be even (the variational integration is extrapolated with half "
-                                    f"as many steps), got {getattr(self, name)}")
+            try:
+                check_steps(getattr(self, name))
+            except StepsError as error:
+                raise SettingsError(f"{name}: {error}") from None
         if not 0.0 < self.shrink < 1.0 < self.grow:
             raise SettingsError(f"the step factors must satisfy 0 < shrink < 1 < grow, got shrink = {self.shrink}, "
                                 f"grow = {self.grow}")
