@@ -194,11 +194,12 @@ class Continuation:
         first.tol = self.settings.tol
         for watcher in self._watchers:
             watcher.started(branch)
-        if initial_tangent is None and kernel_dimension(first.linearization, scales):
+        kernel = kernel_dimension(first.linearization, scales) if initial_tangent is None else 0
+        if kernel:
             self.warn(branch, f"the start {self.parameter} = {first.parameter:.10g} is a branch point (the linearised "
-                              "problem has a kernel plane there): the branch leaves along the direction of the plane "
-                              "in which the parameter moves fastest; start a little away from it to locate it and "
-                              "switch there")
+                              f"problem has a kernel of dimension {kernel + 1} there): the branch leaves along the "
+                              "direction of the kernel in which the parameter moves fastest; start a little away "
+                              "from it to locate it and switch there")
         if initial_tangent is not None:
             # a switched branch starts at its BP, where no corrector is regular (its error is not
             # estimated: the branch's first step is)
