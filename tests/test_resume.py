@@ -257,6 +257,22 @@ def _cut_after(folder: Path, branch: int, point: int) -> None:
     state.save()
 
 
+def test_a_resumed_switched_branch_is_not_held_to_the_trivial_branch(tmp_path):
+    """stay_on_trivial holds branch 1 to the straight rod, never a switched branch; a resumed
+    switched branch was continued as if it were branch 1, and its first step was rejected as
+    leaving the trivial branch (continuation_runs/helix_family_II.toml, killed in branch 2: the
+    branch ended at ds_min with 2 of its points)."""
+    config = tmp_path / "trivial.toml"
+    config.write_text(CONFIG.replace("[continuation]\n", "[continuation]\nstay_on_trivial = true\n"))
+    whole = tmp_path / "whole"
+    run_config(config, out=whole, progress=False)
+    folder = tmp_path / "cut"
+    shutil.copytree(whole, folder)
+    _cut_after(folder, 2, 5)
+    run_config(config, out=folder, progress=False, resume=True)
+    _assert_same_run(folder, whole)
+
+
 @pytest.mark.parametrize("branch, point", [(1, 1), (1, 9), (2, 1), (2, 2), (3, 1), (3, 13), (3, 14)])
 def test_resume_from_every_kind_of_cut(uninterrupted, tmp_path, branch, point):
     """Deterministic cuts (the tables as a kill right after a point leaves them): a switched

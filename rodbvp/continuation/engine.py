@@ -271,7 +271,8 @@ class Continuation:
             ds = min(ds * self.settings.grow, self.settings.ds_max)  # as the step loop would have
         for watcher in self._watchers:
             watcher.started(branch)
-        return self._continue(branch, current, step=int(last_row["step"]), switched=False, ds=ds)
+        # a switched branch (one with an origin) stays exempt from stay_on_trivial
+        return self._continue(branch, current, step=int(last_row["step"]), switched=origin is not None, ds=ds)
 
     def check_stored(self, data: dict, folder) -> None:
         """Refuse a stored solution whose states do not fit this problem's layout (a run
