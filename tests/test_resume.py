@@ -41,6 +41,7 @@ ds = 1.0
 ds_max = 3.0
 """
 TABLES = ("points.csv", "special_points.csv")
+ROOT = Path(__file__).resolve().parents[1]
 #: Seconds a killed run may take to reach its kill point (start-up included).
 KILL_TIMEOUT = 120.0
 
@@ -269,6 +270,21 @@ def test_a_resumed_switched_branch_is_not_held_to_the_trivial_branch(tmp_path):
     folder = tmp_path / "cut"
     shutil.copytree(whole, folder)
     _cut_after(folder, 2, 5)
+    run_config(config, out=folder, progress=False, resume=True)
+    _assert_same_run(folder, whole)
+
+
+def test_a_resumed_branch_measures_its_amplitude_from_its_first_point(tmp_path):
+    """A problem without a trivial solution (the clamped strip) measures the amplitude from the
+    branch's first point, which was set after the branch's data were written: a resumed branch
+    measured it from the point it resumed at (0 there; continuation_runs/anisotropic_helix.toml,
+    killed in branch 1, had 9 rows differ)."""
+    config = ROOT / "continuation_runs" / "clamped_strip_fold.toml"
+    whole = tmp_path / "whole"
+    run_config(config, out=whole, progress=False)
+    folder = tmp_path / "cut"
+    shutil.copytree(whole, folder)
+    _cut_after(folder, 1, 20)
     run_config(config, out=folder, progress=False, resume=True)
     _assert_same_run(folder, whole)
 

@@ -201,6 +201,21 @@ def test_diagram_labels_and_legend(elastica_run):
     assert first["value"] == bp["value"] and first["amplitude"] == pytest.approx(bp["amplitude"], abs=1e-12)
 
 
+def test_switched_branches_start_at_their_bps_amplitude_without_a_trivial_solution(tmp_path):
+    """Without a trivial solution (the anisotropic helix) the amplitude is measured from branch
+    1's first point, and a switched branch keeps that reference, so its amplitude starts at the
+    BP's.  The run's switched branches read the reference from branch 1's files, which were
+    written before it was set: they started at 0 against the BP's 1.25."""
+    assert main(["run", str(ROOT / "continuation_runs" / "anisotropic_helix.toml"), "--out", str(tmp_path),
+                 "--quiet"]) == 0
+    points = pd.read_csv(tmp_path / "points.csv")
+    bp = points[(points["branch"] == 1) & (points["type"] == "BP")].iloc[-1]
+    for branch in (2, 3):
+        first = points[points["branch"] == branch].iloc[0]
+        assert first["value"] == bp["value"]
+        assert first["amplitude"] == pytest.approx(bp["amplitude"], abs=1e-12) and bp["amplitude"] > 1.0
+
+
 def test_shapes_of_a_run(elastica_run):
     from rodbvp.plots.shapes import centreline, shapes_figure, trivial_centreline
     from rodbvp.runs import open_run

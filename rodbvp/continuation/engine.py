@@ -42,7 +42,7 @@ from rodbvp.continuation.analysis import analyse, kernel_dimension
 from rodbvp.continuation.arclength import ArclengthProblem, continuation_problem, point_vector
 from rodbvp.continuation.branch import BranchWriter, load_branch, load_solution, read_points
 from rodbvp.continuation.events import Bound, BranchPoint, DoubleKernel, Finding, Fold, user_events
-from rodbvp.continuation.measures import displacement, table_row
+from rodbvp.continuation.measures import amplitude_reference, displacement, table_row
 from rodbvp.continuation.observers import Observer, ProgressBar
 from rodbvp.continuation.points import (
     LOCATED,
@@ -192,20 +192,24 @@ class Continuation:
                         reference=reference)
         first = self.analyse(start, initial_tangent, scales, orientation=direction)
         first.tol = self.settings.tol
-        for watcher in self._watchers:
-            watcher.started(branch)
         kernel = kernel_dimension(first.linearization, scales) if initial_tangent is None else 0
-        if kernel:
-            self.warn(branch, f"the start {self.parameter} = {first.parameter:.10g} is a branch point (the linearised "
-                              f"problem has a kernel of dimension {kernel + 1} there): the branch leaves along the "
-                              "direction of the kernel in which the parameter moves fastest; start a little away "
-                              "from it to locate it and switch there")
         if initial_tangent is not None:
             # a switched branch starts at its BP, where no corrector is regular (its error is not
             # estimated: the branch's first step is)
             first.tangent = initial_tangent / np.linalg.norm(initial_tangent)
         else:
             first = self._accurate(first, first, 0.0, scales, self.settings.variational_steps)
+        if branch.reference is None:
+            # before the branch's data are written (started): a switched branch started from them
+            # (a run's next task) keeps it, and a resumed branch reads it
+            branch.reference = amplitude_reference(first.solution, self.problem)
+        for watcher in self._watchers:
+            watcher.started(branch)
+        if kernel:
+            self.warn(branch, f"the start {self.parameter} = {first.parameter:.10g} is a branch point (the linearised "
+                              f"problem has a kernel of dimension {kernel + 1} there): the branch leaves along the "
+                              "direction of the kernel in which the parameter moves fastest; start a little away "
+                              "from it to locate it and switch there")
         self._record(branch, self._labelled(first, "EP"), 0)
         return self._continue(branch, first, step=0, switched=initial_tangent is not None)
 
@@ -248,6 +252,11 @@ class Continuation:
             first = load_solution(folder, branch_id, int(rows["point"].iloc[0]))
             scales, reference, origin = BranchScales.of(Solution(self.extended, first["t"], first["y"], first["p"])), \
                 None, None
+        if reference is None and self.problem.trivial is None:
+            # folders written before the reference was stored with the branch: measured from the
+            # branch's first point, as its rows were, not from the point the branch resumes at
+            first = load_solution(folder, branch_id, int(rows["point"].iloc[0]))
+            reference = amplitude_reference(Solution(self.extended, first["t"], first["y"], first["p"]), self.problem)
         secant = scales.scaled(point_vector(last.y, last.p) - point_vector(before.y, before.p))
         # as they were analysed: the last point is an accepted one; the point before it may be
         # the first point or a located special point (variational_steps)

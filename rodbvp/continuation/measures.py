@@ -33,6 +33,14 @@ def material_curvatures(solution: Solution, t: np.ndarray) -> np.ndarray:
     return material.core(states)[:3]
 
 
+def amplitude_reference(solution: Solution, problem: BoundaryValueProblem) -> np.ndarray | None:
+    """The curvatures a root branch's amplitude is measured from when ``problem`` knows no
+    trivial solution: those of its first point, ``solution`` (None where it knows one)."""
+    if problem.trivial is not None:
+        return None
+    return material_curvatures(solution, np.linspace(T_START, T_END, AMPLITUDE_POINTS))
+
+
 def amplitude(solution: Solution, problem: BoundaryValueProblem, reference: np.ndarray | None) -> float:
     """The amplitude of :mod:`this module's <rodbvp.continuation.measures>` docstring."""
     t = np.linspace(T_START, T_END, AMPLITUDE_POINTS)
@@ -94,8 +102,8 @@ def layout_measures(layout: StateLayout) -> dict[str, Callable[[Solution], float
 def table_row(branch, point, step: int, index: int, problem: BoundaryValueProblem) -> dict:
     """The row of ``point``, the ``index``-th of ``branch`` (module docstring)."""
     sol = point.solution
-    if branch.reference is None and problem.trivial is None:
-        branch.reference = material_curvatures(sol, np.linspace(T_START, T_END, AMPLITUDE_POINTS))
+    if branch.reference is None:
+        branch.reference = amplitude_reference(sol, problem)
     bracket = next(((sp.bracket[0], sp.bracket[1]) for sp in branch.special
                     if sp.index == index), ("", ""))
     return {"branch": branch.id, "point": index, "label": point.label or "", "type": point.type,
