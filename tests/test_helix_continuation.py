@@ -379,6 +379,10 @@ def test_a_start_on_a_branch_point_leaves_along_the_helix():
     for point in branch.points:
         helix = Helix(alpha=alpha, s3=point.parameter)
         assert abs(point.solution.nu - helix.tension) <= LOADS_RTOL * max(1.0, abs(helix.tension))
+    # the start's tangent is the helix's: along the first step, not 0.22 rad off it (the
+    # kernel's direction of fastest change in s3)
+    secant = branch.scales.scaled(branch.points[1].u - branch.points[0].u)
+    assert np.arccos(min(1.0, branch.points[0].tangent @ secant / np.linalg.norm(secant))) < 0.02
 
 
 def test_a_start_next_to_a_branch_point_is_a_regular_start():

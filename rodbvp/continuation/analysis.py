@@ -8,7 +8,8 @@ the branch's scaled coordinates v = W u.  Then
   the previous tangent (or by the requested sense of the parameter at a start).  On a branch
   point M has a kernel plane (a second singular value vanishes, :func:`kernel_dimension`):
   there the tangent is the direction of the plane nearest the previous tangent, or at a start
-  the one in which the parameter moves fastest (:func:`kernel_tangent`);
+  the one nearest the trivial branch's tangent, or in which the parameter moves fastest
+  (:func:`kernel_tangent`);
 * the fold test is the tangent's parameter component (it changes sign at an LP);
 * the branch-point test is sign(det A) sigma_min(A) for the bordered matrix A = [M; tangent],
   which is regular at folds and singular at branch points, where its sign changes (a simple
@@ -61,12 +62,13 @@ def kernel_tangent(right_vectors: np.ndarray, dimension: int, reference: np.ndar
     """The tangent on a kernel of ``dimension`` + 1 (the last right singular vectors, rows): the
     projection of ``reference`` onto it, normalised and oriented along it.  On a kernel the null
     vector is any unit vector of it, set by round-off and the Runge-Kutta error; the projection
-    of the previous tangent (or, at a start, of the parameter's axis) is the direction of the
-    kernel nearest it.  At a start that is the direction along which the parameter moves
-    fastest: not the trivial branch's tangent where the bifurcation mode leans on it (0.22 rad
-    off at problem (c)'s double root s3 = 2 tau0 at alpha = pi/4, docs/ERRATA.md E13, whose first
-    corrector still lands on the helix), and without it the first step there turned by 0.6 rad
-    and the branch ended at ds_min."""
+    of the previous tangent is the direction of the kernel nearest it.  At a start the engine
+    gives the trivial branch's tangent where the start lies on it
+    (:func:`~rodbvp.continuation.step.trivial_tangent`), which lies in the kernel, else the
+    parameter's axis, whose projection is the direction along which the parameter moves fastest:
+    not the trivial branch's tangent where the bifurcation mode leans on it (0.22 rad off at
+    problem (c)'s double root s3 = 2 tau0 at alpha = pi/4, docs/ERRATA.md E13).  With the null
+    vector alone the first step there turned by 0.6 rad and the branch ended at ds_min."""
     kernel = right_vectors[-(dimension + 1):]
     along = kernel.T @ (kernel @ reference)
     norm = np.linalg.norm(along)

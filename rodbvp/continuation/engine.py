@@ -54,7 +54,7 @@ from rodbvp.continuation.points import (
 )
 from rodbvp.continuation.segment import Segment
 from rodbvp.continuation.settings import ContinuationSettings
-from rodbvp.continuation.step import correct, step_offset, trivial_offset
+from rodbvp.continuation.step import correct, step_offset, trivial_offset, trivial_tangent
 
 #: Points at the end of a branch that keep their variational solutions (a few MB each for a
 #: frame layout): the step loop predicts from the last and the one before, locates on segments
@@ -190,7 +190,8 @@ class Continuation:
             scales, reference = replace(parent.scales, base_nodes=start.t.size), parent.reference
         branch = Branch(next(self.ids) if branch_id is None else branch_id, self.parameter, scales, origin=origin,
                         reference=reference)
-        first = self.analyse(start, initial_tangent, scales, orientation=direction)
+        first = self.analyse(start, initial_tangent if initial_tangent is not None else
+                             self._trivial_reference(start, scales, direction), scales, orientation=direction)
         first.tol = self.settings.tol
         kernel = kernel_dimension(first.linearization, scales) if initial_tangent is None else 0
         if initial_tangent is not None:
@@ -208,10 +209,27 @@ class Continuation:
         if kernel:
             self.warn(branch, f"the start {self.parameter} = {first.parameter:.10g} is a branch point (the linearised "
                               f"problem has a kernel of dimension {kernel + 1} there): the branch leaves along the "
-                              "direction of the kernel in which the parameter moves fastest; start a little away "
-                              "from it to locate it and switch there")
+                              "direction of the kernel nearest the trivial branch (without one: the direction in "
+                              "which the parameter moves fastest); start a little away from it to locate it and "
+                              "switch there")
         self._record(branch, self._labelled(first, "EP"), 0)
         return self._continue(branch, first, step=0, switched=initial_tangent is not None)
+
+    def _trivial_reference(self, start: Solution, scales: BranchScales, direction: float) -> np.ndarray | None:
+        """The trivial branch's tangent at a start that lies on it (within TRIVIAL_FACTOR x tol),
+        its parameter moving in ``direction``: the start's tangent is the null vector nearest it,
+        and on a kernel (a start on one of the branch's bifurcations) the trivial branch's own
+        direction, not the kernel's direction of fastest parameter change (0.22 rad from the helix
+        at problem (c)'s double root s3 = 2 tau0 at alpha = pi/4); None otherwise."""
+        if self.problem.trivial is None:
+            return None
+        try:
+            if trivial_offset(start, scales) > TRIVIAL_FACTOR * self.settings.tol:
+                return None
+        except (KeyError, ValueError, ArithmeticError):
+            return None
+        tangent = trivial_tangent(start, scales)
+        return None if tangent is None else tangent * direction * np.sign(tangent[-1] or 1.0)
 
     def resume(self, folder, branch_id: int | None = None) -> Branch:
         """Continue the last (or the given) branch stored in ``folder`` as if it had not stopped.

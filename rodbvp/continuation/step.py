@@ -136,3 +136,32 @@ def trivial_offset(solution: Solution, scales: BranchScales) -> float:
         if name in trivial.unknowns:
             offset = max(offset, scales.weights[n + i] * abs(solution.p[i] - trivial.unknowns[name]))
     return float(offset)
+
+
+#: Relative step of the central difference of the trivial solution in the parameter
+#: (:func:`trivial_tangent`): its error ~ step^2, round-off ~ eps / step, both ~1e-10.
+TRIVIAL_TANGENT_STEP = 1e-5
+
+
+def trivial_tangent(solution: Solution, scales: BranchScales) -> np.ndarray | None:
+    """The unit tangent, in the branch's scaled coordinates, of the problem's trivial branch at
+    the parameters of ``solution`` (a solution of the extended problem, whose last unknown is
+    the continuation parameter), by a central difference in the parameter; None where the
+    trivial solution does not give every unknown or is undefined next to these parameters."""
+    problem = solution.problem
+    parameters = solution.parameters
+    name = problem.unknowns[-1]
+    value = parameters[name]
+    step = TRIVIAL_TANGENT_STEP * max(1.0, abs(value))
+
+    def u(at: float) -> np.ndarray:
+        trivial = problem.trivial({**parameters, name: at})
+        unknowns = [trivial.unknowns[other] for other in problem.unknowns[:-1]]
+        return np.concatenate([trivial.states(np.array([T_START]))[:, 0], unknowns, [at]])
+
+    try:
+        difference = scales.scaled(u(value + step) - u(value - step))
+    except (KeyError, ValueError, ArithmeticError):
+        return None
+    norm = np.linalg.norm(difference)
+    return difference / norm if np.isfinite(norm) and norm > 0 else None
