@@ -43,15 +43,16 @@ def oriented(vector: np.ndarray, previous: np.ndarray | None, orientation: float
     return vector * orientation * np.sign(vector[-1] or 1.0)
 
 
-def kernel_dimension(linearization: Linearization, scales: BranchScales) -> int:
+def kernel_dimension(linearization: Linearization, scales: BranchScales,
+                     singular_values: np.ndarray | None = None) -> int:
     """How many singular values of the scaled shooting matrix (c x (c + 1), whose null vector
     is the tangent) are indistinguishable from zero: within KERNEL_NOISE times the matrix's error
     estimate (:attr:`~rodbvp.bvp.linearized.Linearization.truncation`, at least round-off).  0 at
     a regular point, however near a branch point (there the smallest singular value is
     ~ distance x slope, far above that noise); 1 on a branch point (a kernel plane), 2 on a
-    double kernel."""
-    scaled = linearization.matrix / scales.weights
-    sigma = np.linalg.svd(scaled, compute_uv=False)
+    double kernel.  ``singular_values``: the scaled matrix's, where the caller has them."""
+    sigma = (np.linalg.svd(linearization.matrix / scales.weights, compute_uv=False)
+             if singular_values is None else singular_values)
     truncation = linearization.truncation
     error = np.linalg.norm(truncation / scales.weights, 2) if truncation is not None else 0.0
     noise = KERNEL_NOISE * max(error, np.finfo(float).eps * sigma[0])
@@ -87,8 +88,8 @@ def analyse(solution: Solution, scales: BranchScales, variational_steps: int,
     that locate a special point need only the test functions)."""
     lin = linearize(solution, steps=variational_steps, record=record)
     scaled = lin.matrix / scales.weights
-    _, _, vt = np.linalg.svd(scaled)
-    dimension = kernel_dimension(lin, scales)
+    _, singular_values, vt = np.linalg.svd(scaled)
+    dimension = kernel_dimension(lin, scales, singular_values)
     if dimension:
         reference = previous_tangent
         if reference is None:
