@@ -161,9 +161,9 @@ class DoubleKernel:
     interpolant of the correctors, as a simple BP's is.  Where the interpolant crosses zero twice
     instead, the dip holds two simple branch points close together: its two roots.  Where the
     interpolant has no single extremum on the segment, or no singular value vanishes at it (a
-    dip that is no zero), the minimum of sigma_min is located instead, by Brent's minimiser, which closes in on a V-shaped minimum only linearly: 34
-    correctors at the isotropic Greenhill rod's double BP (``greenhill("clamped", ...)``,
-    ds = 0.5), against 11.
+    dip that is no zero), the minimum of sigma_min is located instead, by Brent's minimiser,
+    which closes in on a V-shaped minimum only linearly: 34 correctors at the isotropic
+    Greenhill rod's double BP (``greenhill("clamped", ...)``, ds = 0.5), against 11.
     """
 
     kind = "BP"
@@ -183,7 +183,9 @@ class DoubleKernel:
         if len(points) == 2:  # det A crosses zero twice: two simple branch points
             return [_confirmed(self.kind, point, references, bracket) for point in points]
         point = points[0] if points else None
-        if point is None or vanishing(point.singular_values, [ref.singular_values for ref in references]) == 0:
+        reference_values = [ref.singular_values for ref in references]
+        dimension = 0 if point is None else vanishing(point.singular_values, reference_values)
+        if dimension == 0:
             try:
                 found = minimum_on(lambda delta: segment.at(delta).sigma_min, 0.0, segment.length,
                                    MINIMUM_SAMPLES, segment.xtol)
@@ -191,7 +193,7 @@ class DoubleKernel:
             except (LocationError, RuntimeError) as error:
                 return [_bracketed(self.kind, before, new, error)]
             point.ds = found.x
-        dimension = vanishing(point.singular_values, [ref.singular_values for ref in references])
+            dimension = vanishing(point.singular_values, reference_values)
         if dimension == 0:
             ratio = point.sigma_min / max(ref.sigma_min for ref in references)
             message = (f"detected, not confirmed: sigma_min has a minimum {point.sigma_min:.3e} at "
