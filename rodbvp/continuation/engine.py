@@ -262,19 +262,21 @@ class Continuation:
         before, last = (Solution(self.extended, d["t"], d["y"], d["p"], interval_residuals=d.get("residuals"))
                         for d in stored.values())
         meta = load_branch(folder, branch_id)
+
+        def first_point() -> Solution:
+            data = load_solution(folder, branch_id, int(rows["point"].iloc[0]))
+            return Solution(self.extended, data["t"], data["y"], data["p"])
+
         if meta is not None:
             scales = BranchScales(meta["weights"], int(meta["base_nodes"]))
             reference = meta["reference"] if meta["reference"].size else None
             origin = tuple(int(v) for v in meta["origin"]) or None
         else:
-            first = load_solution(folder, branch_id, int(rows["point"].iloc[0]))
-            scales, reference, origin = BranchScales.of(Solution(self.extended, first["t"], first["y"], first["p"])), \
-                None, None
+            scales, reference, origin = BranchScales.of(first_point()), None, None
         if reference is None and self.problem.trivial is None:
             # folders written before the reference was stored with the branch: measured from the
             # branch's first point, as its rows were, not from the point the branch resumes at
-            first = load_solution(folder, branch_id, int(rows["point"].iloc[0]))
-            reference = amplitude_reference(Solution(self.extended, first["t"], first["y"], first["p"]), self.problem)
+            reference = amplitude_reference(first_point(), self.problem)
         secant = scales.scaled(point_vector(last.y, last.p) - point_vector(before.y, before.p))
         # as they were analysed: the last point is an accepted one; the point before it may be
         # the first point or a located special point (variational_steps)
