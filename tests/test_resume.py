@@ -258,6 +258,15 @@ def _cut_after(folder: Path, branch: int, point: int) -> None:
     state.save()
 
 
+def _resumes_as_uninterrupted(config: Path, whole: Path, folder: Path, branch: int, point: int) -> None:
+    """A copy of the finished run ``whole``, cut right after ``point`` of ``branch`` and resumed,
+    is the uninterrupted run."""
+    shutil.copytree(whole, folder)
+    _cut_after(folder, branch, point)
+    run_config(config, out=folder, progress=False, resume=True)
+    _assert_same_run(folder, whole)
+
+
 def test_a_resumed_switched_branch_is_not_held_to_the_trivial_branch(tmp_path):
     """stay_on_trivial holds branch 1 to the straight rod, never a switched branch; a resumed
     switched branch was continued as if it were branch 1, and its first step was rejected as
@@ -267,11 +276,7 @@ def test_a_resumed_switched_branch_is_not_held_to_the_trivial_branch(tmp_path):
     config.write_text(CONFIG.replace("[continuation]\n", "[continuation]\nstay_on_trivial = true\n"))
     whole = tmp_path / "whole"
     run_config(config, out=whole, progress=False)
-    folder = tmp_path / "cut"
-    shutil.copytree(whole, folder)
-    _cut_after(folder, 2, 5)
-    run_config(config, out=folder, progress=False, resume=True)
-    _assert_same_run(folder, whole)
+    _resumes_as_uninterrupted(config, whole, tmp_path / "cut", 2, 5)
 
 
 def test_a_resumed_branch_measures_its_amplitude_from_its_first_point(tmp_path):
@@ -282,11 +287,7 @@ def test_a_resumed_branch_measures_its_amplitude_from_its_first_point(tmp_path):
     config = ROOT / "continuation_runs" / "clamped_strip_fold.toml"
     whole = tmp_path / "whole"
     run_config(config, out=whole, progress=False)
-    folder = tmp_path / "cut"
-    shutil.copytree(whole, folder)
-    _cut_after(folder, 1, 20)
-    run_config(config, out=folder, progress=False, resume=True)
-    _assert_same_run(folder, whole)
+    _resumes_as_uninterrupted(config, whole, tmp_path / "cut", 1, 20)
 
 
 @pytest.mark.parametrize("branch, point", [(1, 1), (1, 9), (2, 1), (2, 2), (3, 1), (3, 13), (3, 14)])
@@ -295,8 +296,4 @@ def test_resume_from_every_kind_of_cut(uninterrupted, tmp_path, branch, point):
     branch with exactly two points (the BP and one step) continues as if never stopped; (3, 14)
     cuts before a step that coarsens the mesh, which reads the stored interval residuals."""
     config, whole = uninterrupted
-    folder = tmp_path / "cut"
-    shutil.copytree(whole, folder)
-    _cut_after(folder, branch, point)
-    run_config(config, out=folder, progress=False, resume=True)
-    _assert_same_run(folder, whole)
+    _resumes_as_uninterrupted(config, whole, tmp_path / "cut", branch, point)
