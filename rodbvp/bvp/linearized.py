@@ -8,12 +8,14 @@ root finding on it needs), with N steps and with N/2 on every other sample of th
 Jacobians, and the two are combined by Richardson's extrapolation,
 X = X_N + (X_N - X_{N/2}) / (2^4 - 1): the scheme's h^4 error cancels, and what is left is
 O(h^5) (the scheme is not symmetric).  Measured against 12000-step integrations
-(max-norm, relative), N = 500 extrapolated is as accurate as 1500 plain steps or better --
-straight elastica at P L^2/B = 97: 2.1e-10 against 3.2e-10; buckled elastica at 70: 7.5e-8
-against 4.4e-7; buckled Greenhill rod: 6.2e-11 against 9.8e-11; helices at alpha = pi/4,
-pi/64, 1.3: 1.1e-13, 4.8e-12, 3.9e-12 against 2.9e-13, 4.8e-12, 4.0e-12 -- with the
-Jacobians at a third of the points and half the Runge-Kutta steps; N = 250 extrapolated is
-4 to 8 times closer than 500 plain steps.  The shooting (bordered) matrix
+(max-norm, relative), N = 500 extrapolated is as accurate as 1500 plain steps or better at
+moderate frequencies -- straight elastica at P L^2/B = 97: 2.1e-10 against 3.2e-10; buckled
+elastica at 70: 7.5e-8 against 4.4e-7; buckled Greenhill rod: 6.2e-11 against 9.8e-11;
+helices at alpha = pi/4, pi/64, 1.3 and s3 = 1.2: 1.1e-13, 4.8e-12, 3.9e-12 against 2.9e-13,
+4.8e-12, 4.0e-12 -- with the Jacobians at a third of the points and half the Runge-Kutta
+steps, but not at high ones (the helix at pi/64 and s3 = 3.6: 1.2e-8 against 3.7e-9), which
+is why the continuation's defaults extrapolate 1000 (ContinuationSettings.variational_steps).
+The shooting (bordered) matrix
 
     M = [ B_a + B_b Phi(1/2) ,  B_b Psi(1/2) + B_p ]
 
