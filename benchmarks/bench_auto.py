@@ -45,7 +45,10 @@ see.  So both codes run the same slightly anisotropic rod, chi2 = 1 + EPS: rodbv
 ``greenhill(..., twist_free=False, energy=anisotropic_kirchhoff(chi2=1 + EPS))``, in the
 material-frame layout.
 
-    AUTO_DIR=/path/to/auto-07p python benchmarks/bench_auto.py [--repeat 3] [--tol 1e-8]
+``--trivial`` holds rodbvp's straight branches to the problems' closed-form trivial branches
+(``stay_on_trivial``), as a user who knows them would; AUTO has no such option.
+
+    AUTO_DIR=/path/to/auto-07p python benchmarks/bench_auto.py [--repeat 3] [--tol 1e-8] [--trivial]
 """
 
 from __future__ import annotations
@@ -318,22 +321,25 @@ def accuracy_settings(fixed_tol: float | None) -> dict:
     return {"tol": fixed_tol, "adapt_tol": False}
 
 
-def run_rodbvp_greenhill(runs: dict[str, Run], accuracy: dict, max_steps: int = 2000, start_twist: float = 0.0):
+def run_rodbvp_greenhill(runs: dict[str, Run], accuracy: dict, max_steps: int = 2000, start_twist: float = 0.0,
+                         trivial: bool = False):
     start = time.perf_counter()
     problem, guess = greenhill("clamped", start_twist, chi3=CHI3, nodes=101, twist_free=False,
                                energy=anisotropic_kirchhoff(chi2=1 + EPS, chi3=CHI3))
     # no step straddles both split BPs: ds_max = 0.5 moves the twist by about 0.05 near them
     # in rodbvp's scaled arclength (AUTO's DSMAX = 0.1 by about 0.07); the lower bound is
     # below the start (a start on a bound would be an end point)
-    straight = ContinuationSettings(ds=0.5, ds_max=0.5, max_steps=max_steps, bounds=(-1.0, 10.0), **accuracy)
+    straight = ContinuationSettings(ds=0.5, ds_max=0.5, max_steps=max_steps, bounds=(-1.0, 10.0),
+                                    stay_on_trivial=trivial, **accuracy)
     buckled = ContinuationSettings(ds=0.1, ds_max=1.0, max_steps=max_steps, bounds=(TWIST_END, 20.0), **accuracy)
     _run_rodbvp(runs, start, Continuation(problem, "twist", straight), guess, buckled, "end_Z")
 
 
-def run_rodbvp_elastica(runs: dict[str, Run], accuracy: dict, max_steps: int = 2000):
+def run_rodbvp_elastica(runs: dict[str, Run], accuracy: dict, max_steps: int = 2000, trivial: bool = False):
     start = time.perf_counter()
     problem, guess = elastica_pinned(0.0, nodes=101)
-    straight = ContinuationSettings(ds=1.0, ds_max=5.0, max_steps=max_steps, bounds=(-1.0, 100.0), **accuracy)
+    straight = ContinuationSettings(ds=1.0, ds_max=5.0, max_steps=max_steps, bounds=(-1.0, 100.0),
+                                    stay_on_trivial=trivial, **accuracy)
     buckled = ContinuationSettings(ds=1.0, ds_max=3.0, max_steps=max_steps, bounds=(0.0, ELASTICA_END), **accuracy)
     _run_rodbvp(runs, start, Continuation(problem, "P", straight), guess, buckled, "end_z")
 
@@ -352,10 +358,10 @@ def _run_rodbvp(runs: dict[str, Run] | None, start: float, engine: Continuation,
     _rodbvp_branch(runs["buckled"], buckled, time.perf_counter() - middle, observable)
 
 
-def warm_up(accuracy: dict, start_twist: float) -> None:
+def warm_up(accuracy: dict, start_twist: float, trivial: bool = False) -> None:
     """Load rodbvp's compiled kernels (numba's cache) before timing."""
-    run_rodbvp_greenhill(None, accuracy, max_steps=3, start_twist=start_twist)
-    run_rodbvp_elastica(None, accuracy, max_steps=3)
+    run_rodbvp_greenhill(None, accuracy, max_steps=3, start_twist=start_twist, trivial=trivial)
+    run_rodbvp_elastica(None, accuracy, max_steps=3, trivial=trivial)
 
 
 # -- comparisons --------------------------------------------------------------------
@@ -427,6 +433,9 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--tol", type=float, default=None,
                         help="run rodbvp at this fixed corrector tolerance, with no error estimate "
                              f"(default: the accuracy policy at {ACCURACY:g})")
+    parser.add_argument("--trivial", action="store_true",
+                        help="hold rodbvp's straight branches to the problem's trivial branch (stay_on_trivial: "
+                             "the correctors are the closed-form straight rods; AUTO knows no such thing)")
     args = parser.parse_args(argv)
     # solve_bvp's note when a tolerance is clipped to its floor: noise in this table
     warnings.filterwarnings("ignore", message="`tol` is too low")
@@ -449,12 +458,13 @@ def main(argv: list[str] | None = None) -> int:
     # warm-up (compiles AUTO's executables, loads rodbvp's kernels), then the timed repeats
     for name in names:
         run_auto(auto, name, {"straight": Run(), "buckled": Run()})
-    warm_up(accuracy, args.greenhill_start)
+    warm_up(accuracy, args.greenhill_start, args.trivial)
     for _ in range(args.repeat):
         for name in names:
             run_auto(auto, name, auto_runs[name])
-        run_rodbvp_greenhill(rodbvp_runs["greenhill"], accuracy, start_twist=args.greenhill_start)
-        run_rodbvp_elastica(rodbvp_runs["elastica"], accuracy)
+        run_rodbvp_greenhill(rodbvp_runs["greenhill"], accuracy, start_twist=args.greenhill_start,
+                             trivial=args.trivial)
+        run_rodbvp_elastica(rodbvp_runs["elastica"], accuracy, trivial=args.trivial)
 
     exact_aniso = anisotropic_greenhill_bps(EPS)
     exact_elastica = [np.pi ** 2 * n * n for n in (1, 2, 3)]
@@ -474,6 +484,9 @@ def main(argv: list[str] | None = None) -> int:
           "(rodbvp: greenhill(energy=anisotropic_kirchhoff(...)), material-frame layout)")
     if args.greenhill_start != 0.0:
         print(f"rodbvp's straight Greenhill branch starts at twist {args.greenhill_start:g} (AUTO's at 0)")
+    if args.trivial:
+        print("rodbvp's straight branches are held to the trivial branch (stay_on_trivial): their correctors are "
+              "the closed-form straight rods")
     print()
     header = (f"{'branch':<20}{'AUTO s':>7}{'steps':>6}{'BP err':>9} |{'rodbvp s':>9}{'steps':>6}{'BP err':>9}"
               f" |{'ratio':>6}{'/step':>7} |{'dobs =par':>10}{'pts':>4} |{'interp':>9}{'i.err':>8}{'pts':>4}")

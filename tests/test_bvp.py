@@ -7,9 +7,9 @@ from scipy.integrate import solve_ivp
 from rodbvp.bc import conditions as C
 from rodbvp.bvp.critical import locate_critical
 from rodbvp.bvp.critical import critical_points_along
-from rodbvp.bvp.linearized import StepsError, linearize, sign_fixed
+from rodbvp.bvp.linearized import DEFAULT_STEPS, StepsError, constant_jacobians, linearize, sign_fixed
 from rodbvp.bvp.problem import BoundaryValueProblem, ProblemDefinitionError
-from rodbvp.bvp.solve import ConvergenceError, solution_from_states, solve
+from rodbvp.bvp.solve import ConvergenceError, Solution, solution_from_states, solve
 from rodbvp.energy.models import anisotropic_kirchhoff, isotropic_kirchhoff
 from rodbvp.equations.layout import LayoutError, StateLayout
 from rodbvp.equations.system import RodEquations
@@ -167,12 +167,57 @@ def test_shooting_matrix_matches_finite_differences():
 
 
 
-def test_linearised_solution_between_the_steps_is_the_variational_solution(rng):
-    """Linearization.perturbation off the Runge-Kutta grid against an independent DOP853
-    integration of the variational equations X' = A X + B along the same solution."""
+class _SmoothCurve(Solution):
+    """States given by a function of t (``curve``), not by their interpolant: the variational
+    equations along a smooth curve that is no solution, so that the Runge-Kutta integration
+    shows its order (along a cubic interpolant, C1 at its nodes, it does not)."""
+
+    def __init__(self, problem, t, p, curve):
+        self.curve = curve
+        super().__init__(problem, t, curve(t), p)
+
+    def __call__(self, t):
+        return self.curve(np.atleast_1d(t))
+
+
+def _helix_and_bent_curve():
+    """The clamped helix (constant Jacobians in its frame) and a smooth curve that is not constant:
+    the helix's states plus 5 % of their size times sin(2 pi t)."""
     problem, (t, y, p) = clamped_helix(Helix(alpha=0.8, radius=1.0, chi3=0.7, s3=0.9))
-    solution = solution_from_states(problem, t, y, p)
+    helix = solution_from_states(problem, t, y, p)
+    trivial = problem.trivial(helix.parameters)
+    size = np.abs(y).max(axis=1, keepdims=True)
+    bent = _SmoothCurve(problem, t, p, lambda tt: trivial.states(tt) + 0.05 * np.sin(2 * np.pi * tt) * size)
+    return helix, bent
+
+
+def _variational_matrix(solution):
+    """The shooting matrix from an independent DOP853 integration of X' = A X + B along ``solution``."""
+    problem, p = solution.problem, solution.p
+    n, k = problem.equations.layout.n, p.size
+
+    def variational(tt, x):
+        jac_y, jac_p = problem.fun_jac(np.array([tt]), solution(np.array([tt])), p)
+        X = jac_y[:, :, 0] @ x.reshape(n, n + k)
+        X[:, n:] += jac_p[:, :, 0]
+        return X.ravel()
+
+    start = np.hstack([np.eye(n), np.zeros((n, k))]).ravel()
+    end = solve_ivp(variational, (-0.5, 0.5), start, method="DOP853", rtol=1e-13, atol=1e-13).y[:, -1]
+    X = end.reshape(n, n + k)
+    ja, jb, jp = problem.bc_jac(solution.y[:, 0], solution.y[:, -1], p)
+    return np.hstack([ja + jb @ X[:, :n], jb @ X[:, n:] + jp])
+
+
+@pytest.mark.parametrize("which", ["helix", "bent"])
+def test_linearised_solution_between_the_steps_is_the_variational_solution(which, rng):
+    """Linearization.perturbation off the grid (the exponential's on the helix, the Runge-Kutta
+    solution's on the bent curve) against an independent DOP853 integration of the variational
+    equations X' = A X + B along the same states."""
+    solution = dict(zip(["helix", "bent"], _helix_and_bent_curve()))[which]
+    problem, p = solution.problem, solution.p
     lin = linearize(solution, record=True)
+    assert (lin.propagator is not None) == (which == "helix")
     n, k = problem.equations.layout.n, p.size
     direction = rng.standard_normal(n + k)
 
@@ -186,29 +231,33 @@ def test_linearised_solution_between_the_steps_is_the_variational_solution(rng):
     expected = reference.sol(between)
     np.testing.assert_allclose(lin.perturbation(direction, between), expected, atol=1e-9 * np.abs(expected).max())
 
+
 def test_extrapolated_shooting_matrix_converges_at_fifth_order():
-    """The shooting matrix (Runge-Kutta with N and N/2 steps, extrapolated) against the one from
-    an independent DOP853 integration of X' = A X + B: its error falls by about 2^5 per halving
-    of the step (2^4 for the classical scheme alone)."""
-    problem, (t, y, p) = clamped_helix(Helix(alpha=0.8, radius=1.0, chi3=0.7, s3=0.9))
-    solution = solution_from_states(problem, t, y, p)
-    n, k = problem.equations.layout.n, p.size
-
-    def variational(tt, x):
-        jac_y, jac_p = problem.fun_jac(np.array([tt]), solution(np.array([tt])), p)
-        X = jac_y[:, :, 0] @ x.reshape(n, n + k)
-        X[:, n:] += jac_p[:, :, 0]
-        return X.ravel()
-
-    start = np.hstack([np.eye(n), np.zeros((n, k))]).ravel()
-    end = solve_ivp(variational, (-0.5, 0.5), start, method="DOP853", rtol=1e-13, atol=1e-13).y[:, -1]
-    X = end.reshape(n, n + k)
-    ja, jb, jp = problem.bc_jac(y[:, 0], y[:, -1], p)
-    reference = np.hstack([ja + jb @ X[:, :n], jb @ X[:, n:] + jp])
-    errors = [np.abs(linearize(solution, steps).matrix - reference).max() for steps in (16, 32, 64)]
+    """The shooting matrix (Runge-Kutta with N and N/2 steps, extrapolated) along a curve whose
+    Jacobians vary, against the one from an independent DOP853 integration of X' = A X + B: its
+    error falls by about 2^5 per halving of the step (2^4 for the classical scheme alone)."""
+    _, bent = _helix_and_bent_curve()
+    assert constant_jacobians(bent) is None
+    reference = _variational_matrix(bent)
+    errors = [np.abs(linearize(bent, steps).matrix - reference).max() for steps in (16, 32, 64)]
     assert errors[-1] <= 1e-7 * np.abs(reference).max()
     for coarse, fine in zip(errors, errors[1:]):
         assert coarse / fine >= 2 ** 4.5, errors
+
+
+def test_constant_jacobians_give_the_exact_exponential():
+    """Along the helix, whose Jacobians are constant in its frame, the shooting matrix is the
+    matrix exponential's: it agrees with DOP853 to that integration's tolerance however few the
+    steps (two Runge-Kutta steps would be off by about 1e-2), and its error estimate is
+    round-off."""
+    helix, _ = _helix_and_bent_curve()
+    assert constant_jacobians(helix) is not None
+    reference = _variational_matrix(helix)
+    scale = np.abs(reference).max()
+    for steps in (2, 16, DEFAULT_STEPS):
+        lin = linearize(helix, steps)
+        assert np.abs(lin.matrix - reference).max() <= 1e-11 * scale
+        assert np.linalg.norm(lin.truncation) <= 1e-12 * scale
 
 
 def test_variational_steps_must_be_even():

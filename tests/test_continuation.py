@@ -1,6 +1,8 @@
 """Continuation: branch points, folds, events, switching and restarts, each found by
 continuation (the formulas only check the answers)."""
 
+import dataclasses
+
 import numpy as np
 import pytest
 from scipy.special import ellipk
@@ -16,7 +18,10 @@ from rodbvp.continuation import (
     Stop,
 )
 from rodbvp.continuation import segment as segment_module
+from rodbvp.continuation.arclength import ArclengthProblem
 from rodbvp.continuation.events import BP_DEGREE
+from rodbvp.continuation.points import BranchScales
+from rodbvp.continuation.step import TRIVIAL_MESSAGE, correct, trivial_corrector
 from rodbvp.problems.helix_problems import twisted_ring
 from rodbvp.problems.straight_rod import clamped_strip, elastica_load, elastica_pinned, greenhill
 from rodbvp.runs.runner import ConfigError, run_config
@@ -308,3 +313,48 @@ def test_resume_refuses_a_folder_of_another_formulation(tmp_path):
     config.write_text(body.format(extra=""))
     with pytest.raises(ConfigError, match="twist_free = false"):
         run_config(config, out=folder, progress=False)
+
+
+def _straight_elastica_start(trivial=None):
+    """The analysed start of the straight pinned elastica at P = 5 (below pi^2), continued in P,
+    with the problem's trivial solution replaced by ``trivial`` where given."""
+    problem, guess = elastica_pinned(5.0, nodes=41)
+    if trivial is not None:
+        problem = dataclasses.replace(problem, trivial=trivial)
+    engine = Continuation(problem, "P", ContinuationSettings(stay_on_trivial=True))
+    start = engine.start_point(guess)
+    scales = BranchScales.of(start)
+    return engine, engine.analyse(start, None, scales), scales
+
+
+def test_trivial_corrector_is_the_straight_rod_on_the_arclength_hyperplane():
+    """On a branch held to the trivial branch the corrector is the closed-form straight rod at
+    the load where the arclength condition holds: it meets that condition to round-off and
+    agrees with Newton's corrector of the same step."""
+    engine, origin, scales = _straight_elastica_start()
+    ds = 0.7
+    exact = trivial_corrector(engine.extended, origin, origin.tangent, ds, scales, 1e-8, origin.solution.t)
+    newton = correct(engine.extended, origin, origin.tangent, ds, scales, 1e-8, 1000)
+    assert exact is not None and exact.message == TRIVIAL_MESSAGE and newton.message != TRIVIAL_MESSAGE
+    condition = ArclengthProblem(engine.extended, origin.u, scales.weights * origin.tangent, ds).condition
+    u = np.concatenate([exact.y[:, 0], exact.p])
+    assert abs(condition(u)) <= 1e-14 * ds
+    np.testing.assert_allclose(exact.p, newton.p, rtol=1e-10)
+    assert exact.parameters["P"] > 5.0
+    assert np.abs(exact(origin.solution.t) - newton(origin.solution.t)).max() <= 1e-10
+
+
+def test_a_wrong_trivial_solution_is_refused_and_newton_corrects():
+    """A closed form that is no solution (a straight rod under the wrong tension) fails the
+    corrector's checks: the trivial corrector gives none, and the step is Newton's."""
+    problem, _ = elastica_pinned(5.0, nodes=41)
+
+    def wrong(values):
+        right = problem.trivial(values)
+        return right._replace(unknowns={"nu": right.unknowns["nu"] * 1.01})
+
+    engine, origin, scales = _straight_elastica_start(wrong)
+    assert trivial_corrector(engine.extended, origin, origin.tangent, 0.7, scales, 1e-8, origin.solution.t) is None
+    step = correct(engine.extended, origin, origin.tangent, 0.7, scales, 1e-8, 1000, trivial=True)
+    assert step.converged and step.message != TRIVIAL_MESSAGE
+    assert step.nu == pytest.approx(-step.parameters["P"], rel=1e-10)

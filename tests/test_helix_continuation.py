@@ -35,6 +35,9 @@ S3_RANGE = 2.8
 #: Grid spacing in s3 of the linearised reference scan (critical twists lie >= 0.2 apart here).
 SCAN_SPACING = 0.05
 LOCATION_RTOL = 1e-8
+#: Branch points of a branch held to its exact trivial solutions (measured: 1.1e-12 at worst, at
+#: alpha = pi/64).
+TRIVIAL_LOCATION_RTOL = 1e-11
 #: A BP within this relative distance of a reference critical twist is that critical twist.
 MATCH_RTOL = 1e-6
 #: Stored points are the helix: their loads equal the closed forms to this (relative to the
@@ -420,10 +423,12 @@ def test_a_kernel_keeps_the_direction_it_is_given():
 def test_nearly_straight_helix_keeps_to_the_helix_under_the_accuracy_policy():
     """Problem (b) at alpha = pi/64 under the default settings (the accuracy policy, whose
     loosest corrector tolerance is 1e-6): ``stay_on_trivial`` holds every point to the helix
-    and the branch passes family II's first seven '+' critical twists, each located to 1e-8 of
-    the paper's prediction (``eq:ckappa0``).  When the trivial distance allowed was 1e3 tol (1e-3),
-    a step landed on the bifurcated helix next to n = 3 (amplitude 4e-4) and the branch ended at
-    s3 = 1.6185 with two of the seven."""
+    and the branch passes family II's first seven '+' critical twists, each located to
+    TRIVIAL_LOCATION_RTOL of the paper's prediction (``eq:ckappa0``): the correctors are the
+    exact helices and their test functions exact exponentials.  Newton's correctors, whose
+    round-off grows along the mode next to each critical twist, left them 4e-9 to 5e-8 off.
+    When the trivial distance allowed was 1e3 tol (1e-3), a step landed on the bifurcated helix
+    next to n = 3 (amplitude 4e-4) and the branch ended at s3 = 1.6185 with two of the seven."""
     alpha = np.pi / 64
     helix = Helix(alpha=alpha, chi3=CHI3, s3=0.0990085701647803)
     problem, guess = force_axis_problem(helix, "b")
@@ -434,7 +439,7 @@ def test_nearly_straight_helix_keeps_to_the_helix_under_the_accuracy_policy():
     located = np.array([pt.parameter for pt in branch.of_type("BP")])
     predicted = np.array([critical_twist("II", n, "+", alpha, chi3=CHI3).s3 for n in range(1, 8)])
     assert located.size == predicted.size
-    np.testing.assert_allclose(located, predicted, rtol=LOCATION_RTOL)
+    np.testing.assert_allclose(located, predicted, rtol=TRIVIAL_LOCATION_RTOL)
     for point in branch.points:  # every stored point is the helix: its tension is the closed form's
         helix = Helix(alpha=alpha, chi3=CHI3, s3=_twist_of(problem, point.parameter))
         assert abs(point.solution.nu - helix.tension) <= LOADS_RTOL * max(1.0, abs(helix.tension))
@@ -455,3 +460,4 @@ def test_a_zoomed_fit_keeps_its_points_off_the_root():
     predicted = critical_twist("II", 1, "-", alpha, chi3=CHI3).s3
     located = [pt.parameter for pt in branch.of_type("BP") if abs(pt.parameter - predicted) < 1e-3]
     assert located and abs(located[0] - predicted) <= LOCATION_RTOL * abs(predicted)
+

@@ -15,6 +15,12 @@ helices at alpha = pi/4, pi/64, 1.3 and s3 = 1.2: 1.1e-13, 4.8e-12, 3.9e-12 agai
 4.8e-12, 4.0e-12 -- with the Jacobians at a third of the points and half the Runge-Kutta
 steps, but not at high ones (the helix at pi/64 and s3 = 3.6: 1.2e-8 against 3.7e-9), which
 is why the continuation's defaults extrapolate 1000 (ContinuationSettings.variational_steps).
+Where the Jacobians are constant along the solution -- the symmetric states (straight rod,
+ring, helix) in the frame in which they are constant (SPEC section 4), whose positions grow
+linearly but do not enter A -- the variational solution is the matrix exponential,
+[Phi | Psi](t) = the top rows of expm(Z (t + 1/2)) with Z = [[A, B], [0, 0]], exact to round-off
+(scipy's scaling and squaring) at the cost of one 14 x 14 exponential instead of two Runge-Kutta
+runs over 2N + 1 Jacobians (:func:`constant_jacobians` decides which).
 The shooting (bordered) matrix
 
     M = [ B_a + B_b Phi(1/2) ,  B_b Psi(1/2) + B_p ]
@@ -32,6 +38,7 @@ from dataclasses import dataclass
 
 import numpy as np
 from numba import njit
+from scipy.linalg import expm
 
 from rodbvp.bvp.problem import T_END, T_START
 from rodbvp.bvp.solve import Solution
@@ -44,6 +51,16 @@ from rodbvp.bvp.solve import Solution
 DEFAULT_STEPS = 2000
 #: Richardson's divisor for the classical Runge-Kutta scheme (order 4) between N and N/2 steps.
 RICHARDSON_DIVISOR = 2.0 ** 4 - 1.0
+#: The Jacobians along a solution are constant when no entry of A = df/dy and B = df/dp differs
+#: from the first sample's by more than this times their largest entry.  Exact symmetric states differ by
+#: 4e-16 (helix at alpha = pi/4) to 5e-14 (pi/64, the round-off of their rotations); a solution
+#: that wanders further keeps the Runge-Kutta integration, and the tolerance sits far below that
+#: integration's own error at the continuation's steps (1e-13 to 1e-8), so that a test function
+#: does not jump where a branch passes from one to the other.
+CONSTANT_COEFFICIENTS_RTOL = 1e-12
+#: Mesh nodes compared first, before the full comparison (most solutions are not constant, and
+#: a few nodes tell; the ends and three between).
+CONSTANCY_PROBES = 5
 
 
 @njit(cache=True, error_model="numpy", inline="always")
@@ -103,6 +120,22 @@ def _rk4_linear(A, B, h, record, stride):
     if record:
         _store(history, steps, X)
     return X, history
+
+
+@njit(cache=True, error_model="numpy")
+def _trajectory(propagator, start, steps):
+    """w_i = propagator^i start for i = 0..steps ((steps + 1, len(start))): a perturbation of a
+    constant-coefficient problem on the uniform grid of the propagator's step."""
+    size = start.size
+    out = np.empty((steps + 1, size))
+    out[0] = start
+    for step in range(steps):
+        for i in range(size):
+            total = 0.0
+            for j in range(size):
+                total += propagator[i, j] * out[step, j]
+            out[step + 1, i] = total
+    return out
 
 
 @njit(cache=True, error_model="numpy")
@@ -166,20 +199,34 @@ class Linearization:
     history: np.ndarray | None = None
     #: The error estimate of the matrix before extrapolation (the N- and N/2-step difference
     #: over 2^4 - 1, through the end conditions): a bound, orders above the extrapolated
-    #: matrix's own error, below which a singular value is indistinguishable from zero.
+    #: matrix's own error, below which a singular value is indistinguishable from zero; with
+    #: constant coefficients the exponential's round-off, eps |Z| X through the end conditions.
     truncation: np.ndarray | None = None
+    #: With constant coefficients, expm(Z h) on the grid t (in place of the history, which it
+    #: gives one perturbation at a time: :meth:`perturbation`), when recorded.
+    propagator: np.ndarray | None = None
+
+    @property
+    def recorded(self) -> bool:
+        """Whether :meth:`perturbation` can be evaluated (``linearize(..., record=True)``)."""
+        return self.history is not None or self.propagator is not None
 
     def perturbation(self, direction: np.ndarray, t: np.ndarray) -> np.ndarray:
         """delta y(t) = X(t) direction of the linearised solution for an initial
         perturbation ``direction`` = (delta y(-1/2), delta p), on mesh t (n, len(t))."""
-        if self.history is None:
+        if not self.recorded:
             raise ValueError("linearize(..., record=True) is needed for perturbation()")
+        direction = np.ascontiguousarray(direction, dtype=float)
+        history = self.history
+        if history is None:  # constant coefficients: this direction's exact grid values
+            history = np.ascontiguousarray(_trajectory(self.propagator, direction, self.t.size - 1)
+                                           [:, :self.n_states, None])
+            direction = np.ones(1)
         # cubic interpolation errs like the Runge-Kutta solution it interpolates (~h^4 |X''''|,
         # h^4 = 6e-14 at DEFAULT_STEPS, 1.6e-11 at the continuation's 500 detection steps);
         # linear interpolation (~h^2) would add more than either
         step = (self.t[-1] - self.t[0]) / (self.t.size - 1)
-        return _local_cubic(self.history, np.ascontiguousarray(direction, dtype=float), float(self.t[0]), step,
-                            np.ascontiguousarray(t, dtype=float))
+        return _local_cubic(history, direction, float(self.t[0]), step, np.ascontiguousarray(t, dtype=float))
 
     @property
     def smallest(self) -> float:
@@ -237,19 +284,33 @@ def linearize(solution: Solution, steps: int = DEFAULT_STEPS, record: bool = Fal
     """
     check_steps(steps)
     problem = solution.problem
-    t = np.linspace(T_START, T_END, 2 * steps + 1)
-    y = solution(t)
-    jac_y, jac_p = problem.fun_jac(t, y, solution.p)
-    jac_y, jac_p = np.ascontiguousarray(jac_y), np.ascontiguousarray(jac_p)
-    h = (T_END - T_START) / steps
-    X, history = _rk4_linear(jac_y, jac_p, h, record, 1)
-    X_half, _ = _rk4_linear(jac_y, jac_p, 2.0 * h, False, 2)
-    correction = (X - X_half) / RICHARDSON_DIVISOR
-    X = X + correction
     n = problem.equations.layout.n
     full = problem.full_parameters(solution.p)
-    _, ja, jb, jp = problem.evaluate_bc(y[:, 0], y[:, -1], full)
+    ends = solution(np.array([T_START, T_END]))
+    _, ja, jb, jp = problem.evaluate_bc(ends[:, 0], ends[:, 1], full)
     bp = jp[:, problem.unknown_index]
+    constant = constant_jacobians(solution)
+    history = propagator = None
+    if constant is not None:
+        generator = np.zeros((n + constant[1].shape[1],) * 2)
+        generator[:n, :n], generator[:n, n:] = constant
+        X = expm((T_END - T_START) * generator)[:n]
+        # scaling and squaring is backward stable: its forward error is about eps times the
+        # condition of the exponential, ~ |Z|
+        correction = np.finfo(float).eps * max(1.0, np.linalg.norm(generator, 1)) * X
+        t = np.linspace(T_START, T_END, steps + 1)
+        if record:
+            propagator = expm((T_END - T_START) / steps * generator)
+    else:
+        t = np.linspace(T_START, T_END, 2 * steps + 1)
+        jac_y, jac_p = problem.fun_jac(t, solution(t), solution.p)
+        jac_y, jac_p = np.ascontiguousarray(jac_y), np.ascontiguousarray(jac_p)
+        h = (T_END - T_START) / steps
+        X, history = _rk4_linear(jac_y, jac_p, h, record, 1)
+        X_half, _ = _rk4_linear(jac_y, jac_p, 2.0 * h, False, 2)
+        correction = (X - X_half) / RICHARDSON_DIVISOR
+        X = X + correction
+        t = t[::2]
     matrix = np.hstack([ja + jb @ X[:, :n], jb @ X[:, n:] + bp])
     if not np.isfinite(matrix).all():
         raise ValueError(f"{problem.name}: the linearised problem is not finite along this solution (the "
@@ -258,5 +319,50 @@ def linearize(solution: Solution, steps: int = DEFAULT_STEPS, record: bool = Fal
     truncation = jb @ correction
     _, sigma, vt = np.linalg.svd(matrix)
     if record:
-        return Linearization(matrix, sigma, vt, n, t[::2], history, truncation)
+        return Linearization(matrix, sigma, vt, n, t, history, truncation, propagator)
     return Linearization(matrix, sigma, vt, n, truncation=truncation)
+
+
+def constant_jacobians(solution: Solution) -> tuple[np.ndarray, np.ndarray] | None:
+    """(A, B) = (df/dy, df/dp) where they are constant along ``solution``, else None.
+
+    They are compared at CONSTANCY_PROBES mesh nodes first (a solution that is not constant is
+    told from a few), then at every node (to CONSTANT_COEFFICIENTS_RTOL), and the interpolant
+    between the nodes must be affine in t (every state constant, or growing at one rate, as
+    positions and turning angles do): then the states between nodes lie on the line sampled at
+    them.  Between nodes the Jacobians are not compared: at alpha = pi/64 their largest entry
+    (2.5e3) moves by 1.5e-12 of itself for a change of one unit in the last place of kappa3,
+    which the interpolation alone makes.  The first node's Jacobians are returned."""
+    problem, mesh, y = solution.problem, solution.t, solution.y
+    probes = np.unique(np.linspace(0, mesh.size - 1, CONSTANCY_PROBES).round().astype(int))
+    if not _constant(*problem.fun_jac(mesh[probes], y[:, probes], solution.p)):
+        return None
+    jac_y, jac_p = problem.fun_jac(mesh, y, solution.p)
+    if not (_constant(jac_y, jac_p) and _affine(solution, jac_y[:, :, 0])):
+        return None
+    return np.array(jac_y[:, :, 0]), np.array(jac_p[:, :, 0])
+
+
+def _affine(solution: Solution, jacobian: np.ndarray) -> bool:
+    """Whether the solution's interpolant is affine in t: every state's slope the same at every
+    node, and its values on the line of that slope (the cubic Hermite interpolant of affine data
+    is that line), to CONSTANT_COEFFICIENTS_RTOL of the state's size.  A slope is a sum of terms
+    of the size of |A| |y| (``jacobian``: A at a node), whose round-off it carries: the shear
+    rate dS2 of a helix is 0 from terms of order one, and comes out 4e-14."""
+    t, y = solution.t, solution.y
+    _, slopes = solution.with_derivatives(t)
+    terms = np.abs(jacobian) @ np.abs(y)
+    size = np.maximum.reduce([np.abs(y).max(axis=1), np.abs(slopes).max(axis=1), terms.max(axis=1)])[:, None]
+    line = y[:, :1] + slopes[:, :1] * (t - t[0])
+    tolerance = CONSTANT_COEFFICIENTS_RTOL * size
+    return bool(np.all(np.abs(slopes - slopes[:, :1]) <= tolerance) and np.all(np.abs(y - line) <= tolerance))
+
+
+def _constant(jac_y: np.ndarray, jac_p: np.ndarray) -> bool:
+    """Whether every sample (last axis) of the generator Z = [[A, B], [0, 0]] equals the first to
+    CONSTANT_COEFFICIENTS_RTOL of its largest entry (one scale for both: a parameter that enters
+    only the end conditions has a column of B at round-off, 1e-31 on Greenhill's rod, whose
+    variation relative to itself is of order one)."""
+    scale = max(np.abs(jac_y).max(initial=0.0), np.abs(jac_p).max(initial=0.0))
+    return all(np.abs(jac - jac[:, :, :1]).max(initial=0.0) <= CONSTANT_COEFFICIENTS_RTOL * scale
+               for jac in (jac_y, jac_p))

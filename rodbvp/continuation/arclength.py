@@ -57,10 +57,12 @@ class ArclengthProblem:
     def fun_jac(self, t, y, p):
         return self.extended.fun_jac(t, y, p)
 
+    def condition(self, u: np.ndarray) -> float:
+        """The arclength condition's residual w . (u - u_ref) - ds at u = (y(-1/2), p)."""
+        return float(self.direction @ (u - self.reference) - self.ds)
+
     def bc(self, ya, yb, p):
-        base = self.extended.bc(ya, yb, p)
-        u = np.concatenate([ya, p])
-        return np.append(base, self.direction @ (u - self.reference) - self.ds)
+        return np.append(self.extended.bc(ya, yb, p), self.condition(np.concatenate([ya, p])))
 
     def bc_jac(self, ya, yb, p):
         ja, jb, jp = self.extended.bc_jac(ya, yb, p)

@@ -4,7 +4,8 @@ A branch is a curve of solutions of the extended problem (the continuation param
 unknown, the arclength condition closing the count).  The loop reads like the method:
 
 1. **predict and correct** (:mod:`rodbvp.continuation.step`): the tangent predictor, solve_bvp
-   with the arclength condition;
+   with the arclength condition (on a branch held to the problem's trivial branch,
+   ``stay_on_trivial``, the closed-form trivial solution on the arclength hyperplane);
 2. **reject and halve**: a corrector that fails, whose tangent turns by more than
    ``max_turn``, that lands off the tangent line by more than ds tan(max_turn) (a jump to
    another branch), or that leaves the known trivial branch (``stay_on_trivial``) is
@@ -54,7 +55,7 @@ from rodbvp.continuation.points import (
 )
 from rodbvp.continuation.segment import Segment
 from rodbvp.continuation.settings import ContinuationSettings
-from rodbvp.continuation.step import correct, step_offset, trivial_offset, trivial_tangent
+from rodbvp.continuation.step import TRIVIAL_MESSAGE, correct, step_offset, trivial_offset, trivial_tangent
 
 #: Points at the end of a branch that keep their variational solutions (a few MB each for a
 #: frame layout): the step loop predicts from the last and the one before, locates on segments
@@ -356,7 +357,8 @@ class Continuation:
                 edge = bound.edge(current, new)
                 length = ds
                 if edge is not None:
-                    end = bound.locate(Segment(self.extended, scales, s, current, new, ds), None, current, new)[0]
+                    segment = Segment(self.extended, scales, s, current, new, ds, self._held_to_trivial(switched))
+                    end = bound.locate(segment, None, current, new)[0]
                     if end.point is not None:
                         new, length = end.point, end.point.ds
                 # 5: special points on the segment (a switched branch's first segment starts at
@@ -417,9 +419,14 @@ class Continuation:
     def _accurate(self, new: Point, origin: Point, ds: float, scales: BranchScales, steps: int) -> Point:
         """``new`` (the corrector at ``ds`` along ``origin``'s tangent) with adapt_tol: with its
         estimated error, corrected again at a tighter tolerance where that exceeds the accuracy
-        (and re-analysed with ``steps`` Runge-Kutta steps, as ``new`` was)."""
+        (and re-analysed with ``steps`` Runge-Kutta steps, as ``new`` was).  A trivial solution
+        (:func:`~rodbvp.continuation.step.trivial_corrector`) is exact on its mesh, which the
+        coarse-mesh estimate would only confirm: its error is 0."""
         s = self.settings
         if not s.adapt_tol:
+            return new
+        if new.solution.message == TRIVIAL_MESSAGE:
+            new.error = 0.0
             return new
         problem = ArclengthProblem(self.extended, origin.u, scales.weights * origin.tangent, ds)
         solution, tol, error = meet_accuracy(problem, new.solution, new.tol, scales, s.accuracy, s.max_nodes)
@@ -439,7 +446,7 @@ class Continuation:
         s = self.settings
         tol = s.tol if tol is None else tol
         solution = correct(self.extended, current, current.tangent, ds, scales, tol, s.max_nodes,
-                           previous=previous)
+                           previous=previous, trivial=self._held_to_trivial(switched))
         if not solution.converged:
             return None, solution.failure
         new = self.analyse(solution, current.tangent, scales, steps=s.detection_steps)
@@ -458,12 +465,18 @@ class Continuation:
         if offset > np.tan(s.max_turn):
             return None, (f"the corrector landed {offset:.3g} ds off the tangent line (> tan(max_turn) = "
                           f"{np.tan(s.max_turn):.3g}): a jump to another branch")
-        if s.stay_on_trivial and self.problem.trivial is not None and not switched:
+        if self._held_to_trivial(switched):
             distance = trivial_offset(solution, scales)
             limit = TRIVIAL_FACTOR * (s.accuracy if s.adapt_tol else s.tol)
             if distance > limit:
                 return None, f"the corrector left the trivial branch (distance {distance:.3g} > {limit:.3g})"
         return self._accurate(new, current, ds, scales, s.detection_steps), ""
+
+    def _held_to_trivial(self, switched: bool) -> bool:
+        """Whether a branch's correctors are held to the problem's trivial branch: with
+        ``stay_on_trivial``, where the problem knows it, on a branch that is not switched (they are
+        then the trivial solutions themselves, :func:`~rodbvp.continuation.step.trivial_corrector`)."""
+        return self.settings.stay_on_trivial and self.problem.trivial is not None and not switched
 
     def _detectors(self) -> list:
         s = self.settings
@@ -489,7 +502,8 @@ class Continuation:
                 origin = before if from_before else previous
                 length = ds if not from_before else float(
                     before.tangent @ branch.scales.scaled(new.u - before.u))
-                segments[from_before] = Segment(self.extended, branch.scales, self.settings, origin, new, length)
+                segments[from_before] = Segment(self.extended, branch.scales, self.settings, origin, new, length,
+                                                self._held_to_trivial(branch.origin is not None))
             findings += detector.locate(segments[from_before], before, previous, new)
         if branch.origin is not None:
             # a switched branch starts at its BP, where the bifurcated branch is tangent to the

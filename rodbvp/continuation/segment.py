@@ -49,8 +49,10 @@ class Segment:
     arclength ``length`` along the origin's tangent), cached by delta."""
 
     def __init__(self, extended: BoundaryValueProblem, scales: BranchScales, settings: ContinuationSettings,
-                 origin: Point, end: Point, length: float) -> None:
+                 origin: Point, end: Point, length: float, trivial: bool = False) -> None:
         self.extended, self.scales, self.settings = extended, scales, settings
+        #: the correctors are the problem's trivial solutions (a branch held to it)
+        self.trivial = trivial
         self.origin, self.end, self.length = origin, end, float(length)
         self._cache: dict[float, Point] = {0.0: origin}
         self._mesh: np.ndarray | None = None
@@ -115,7 +117,7 @@ class Segment:
         if delta not in self._cache:
             s = self.settings
             solution = correct(self.extended, self.origin, self.origin.tangent, delta, self.scales,
-                               self.tol, s.max_nodes, guess=self.predicted(delta))
+                               self.tol, s.max_nodes, guess=self.predicted(delta), trivial=self.trivial)
             if not solution.converged:
                 raise RuntimeError(solution.failure)
             point = analyse(solution, self.scales, s.variational_steps, self.origin.tangent, events=s.event_measures,
@@ -142,7 +144,8 @@ class Segment:
         axis[-1] = 1.0
         weight = float(self.scales.weights[-1])
         solution = correct(self.extended, origin, axis, weight * (value - origin.parameter), self.scales,
-                           self.tol, self.settings.max_nodes, guess=self.predicted(delta))
+                           self.tol, self.settings.max_nodes, guess=self.predicted(delta),
+                           trivial=self.trivial)
         if not solution.converged or solution.status != 0:
             raise RuntimeError(solution.failure or f"the corrector at the bound ended short of round-off: "
                                                    f"{solution.message}")
@@ -164,7 +167,7 @@ class Segment:
         """The point at ``delta`` analysed in full (with its variational solution, as an accepted
         point has it: a located special point is a point of the branch)."""
         trial = self.at(delta)
-        if trial.linearization is not None and trial.linearization.history is not None:
+        if trial.linearization is not None and trial.linearization.recorded:
             return trial
         return self._analysed(trial.solution, delta)
 

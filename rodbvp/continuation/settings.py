@@ -81,12 +81,16 @@ class ContinuationSettings:
     detect_folds: bool = True
     detect_branch_points: bool = True
     detect_double_kernels: bool = True
-    #: reject steps that leave the problem's trivial branch (helix, straight rod, ring;
-    #: only problems that know theirs, ``BoundaryValueProblem.trivial``; not on switched branches)
+    #: hold the branch to the problem's trivial branch (helix, straight rod, ring; only problems
+    #: that know theirs, ``BoundaryValueProblem.trivial``; not on switched branches): the
+    #: correctors are the closed-form trivial solutions, checked like any other
+    #: (:func:`~rodbvp.continuation.step.trivial_corrector`), and a step that leaves it where
+    #: Newton corrects instead is rejected
     stay_on_trivial: bool = False
     #: Runge-Kutta steps of the variational solution at every point (fewer than the
     #: linearised-problem default: the tests only need its sign and smoothness, and the
-    #: located points keep ~1e-10 relative accuracy)
+    #: located points keep ~1e-10 relative accuracy); on symmetric states (constant
+    #: Jacobians) the solution is the exact exponential and the steps only set its grid
     variational_steps: int = CONTINUATION_VARIATIONAL_STEPS
     #: Runge-Kutta steps at the accepted points of a branch: their test functions only bracket
     #: special points (by their signs and dips), their tangents and variational solutions are

@@ -19,11 +19,14 @@ tan(max_turn) is a jump.
 
 from __future__ import annotations
 
-import numpy as np
+from collections.abc import Mapping
 
-from rodbvp.bvp.problem import T_END, T_START, BoundaryValueProblem
-from rodbvp.bvp.solve import CHECK_POINTS, Solution, solve
-from rodbvp.continuation.arclength import ArclengthProblem
+import numpy as np
+from scipy.optimize import root_scalar
+
+from rodbvp.bvp.problem import T_END, T_START, BoundaryValueProblem, TrivialState
+from rodbvp.bvp.solve import CHECK_POINTS, Solution, solution_from_states, solve
+from rodbvp.continuation.arclength import ArclengthProblem, point_vector
 from rodbvp.continuation.points import BranchScales, Point
 
 #: A corrector may grow the mesh by at most this factor before the step is rejected: one
@@ -88,16 +91,22 @@ def predict(point: Point, direction: np.ndarray, ds: float, scales: BranchScales
 def correct(extended: BoundaryValueProblem, origin: Point, direction: np.ndarray, ds: float,
             scales: BranchScales, tol: float, max_nodes: int,
             guess: tuple[np.ndarray, np.ndarray, np.ndarray] | None = None,
-            previous: Point | None = None) -> Solution:
+            previous: Point | None = None, trivial: bool = False) -> Solution:
     """The corrector from ``origin`` along the unit scaled ``direction`` at arclength ``ds``,
     solved to round-off.
 
     Without a ``guess`` the predictor of :func:`predict` (quadratic through ``previous`` when
     given) on the origin's mesh, coarsened where the residual leaves room, which may grow by
     MESH_GROWTH_LIMIT; with one (t, y, p) the collocation equations are solved on its mesh as
-    it is (the fixed-mesh correctors of special-point location).
+    it is (the fixed-mesh correctors of special-point location).  With ``trivial`` (a branch
+    held to the trivial branch) the :func:`trivial_corrector` on that mesh, where it has one.
     """
     fixed = guess is not None
+    if trivial:
+        exact = trivial_corrector(extended, origin, direction, ds, scales, tol,
+                                  origin.solution.t if guess is None else guess[0])
+        if exact is not None:
+            return exact
     if guess is None:
         mesh = coarsened_mesh(origin.solution, tol, scales.base_nodes)
         guess = predict(origin, direction, ds, scales, mesh, previous)
@@ -139,8 +148,16 @@ def trivial_offset(solution: Solution, scales: BranchScales) -> float:
 
 
 #: Relative step of the central difference of the trivial solution in the parameter
-#: (:func:`trivial_tangent`): its error ~ step^2, round-off ~ eps / step, both ~1e-10.
+#: (:func:`trivial_tangent`): its error ~ step^2, round-off ~ eps / step, both ~1e-10; also the
+#: secant's second start in :func:`trivial_corrector`.
 TRIVIAL_TANGENT_STEP = 1e-5
+#: The secant's tolerance in the parameter (relative) in :func:`trivial_corrector`: round-off.
+TRIVIAL_XTOL = 4 * np.finfo(float).eps
+#: Its iterations at most: the condition is linear in the parameter on a straight rod and smooth
+#: on a helix, where two to four reach round-off.
+TRIVIAL_ITERATIONS = 10
+#: The message of a corrector that is the problem's trivial solution.
+TRIVIAL_MESSAGE = "the problem's trivial solution"
 
 
 def trivial_tangent(solution: Solution, scales: BranchScales) -> np.ndarray | None:
@@ -148,20 +165,60 @@ def trivial_tangent(solution: Solution, scales: BranchScales) -> np.ndarray | No
     the parameters of ``solution`` (a solution of the extended problem, whose last unknown is
     the continuation parameter), by a central difference in the parameter; None where the
     trivial solution does not give every unknown or is undefined next to these parameters."""
-    problem = solution.problem
-    parameters = solution.parameters
-    name = problem.unknowns[-1]
-    value = parameters[name]
+    problem, parameters = solution.problem, solution.parameters
+    value = parameters[problem.unknowns[-1]]
     step = TRIVIAL_TANGENT_STEP * max(1.0, abs(value))
-
-    def u(at: float) -> np.ndarray:
-        trivial = problem.trivial({**parameters, name: at})
-        unknowns = [trivial.unknowns[other] for other in problem.unknowns[:-1]]
-        return np.concatenate([trivial.states(np.array([T_START]))[:, 0], unknowns, [at]])
-
     try:
-        difference = scales.scaled(u(value + step) - u(value - step))
+        difference = scales.scaled(_trivial_u(problem, parameters, value + step)
+                                   - _trivial_u(problem, parameters, value - step))
     except (KeyError, ValueError, ArithmeticError):
         return None
     norm = np.linalg.norm(difference)
     return difference / norm if np.isfinite(norm) and norm > 0 else None
+
+
+def _trivial_unknowns(problem: BoundaryValueProblem, parameters: Mapping[str, float],
+                      value: float) -> tuple[TrivialState, np.ndarray]:
+    """The trivial solution of the extended ``problem`` at ``parameters`` with its continuation
+    parameter (the last unknown) at ``value``, and its unknowns p; KeyError where it does not
+    give every unknown."""
+    trivial = problem.trivial({**parameters, problem.unknowns[-1]: value})
+    return trivial, np.array([trivial.unknowns[other] for other in problem.unknowns[:-1]] + [value])
+
+
+def _trivial_u(problem: BoundaryValueProblem, parameters: Mapping[str, float], value: float) -> np.ndarray:
+    """u = (y(-1/2), p) of the trivial solution at ``value`` of the continuation parameter."""
+    trivial, p = _trivial_unknowns(problem, parameters, value)
+    return point_vector(trivial.states(np.array([T_START])), p)
+
+
+def trivial_corrector(extended: BoundaryValueProblem, origin: Point, direction: np.ndarray, ds: float,
+                      scales: BranchScales, tol: float, mesh: np.ndarray) -> Solution | None:
+    """The corrector on a branch held to the problem's trivial branch (``stay_on_trivial``): the
+    trivial solution at the parameter where the arclength condition (W direction).(u - u_origin)
+    = ds holds (secant iterations from the tangent's prediction, to round-off), its states on
+    ``mesh``, checked like every corrector (:func:`~rodbvp.bvp.solve.solution_from_states`).
+
+    The trivial states are exact on any mesh in the frame where they are constant (SPEC section
+    4), so the point is exact to round-off, where Newton's would carry its round-off amplified
+    along the bifurcation mode near a branch point (1e-9 of the helix at alpha = pi/64 next to
+    its critical twists); and it costs a few evaluations of a closed form.  None (Newton then
+    corrects) where the trivial solution does not give every unknown, the condition has no root
+    next to the prediction, or the states fail the checks."""
+    condition = ArclengthProblem(extended, origin.u, scales.weights * direction, ds).condition
+    parameters = origin.solution.parameters
+    predicted = origin.parameter + ds * direction[-1] / scales.weights[-1]
+    try:
+        root = root_scalar(lambda value: condition(_trivial_u(extended, parameters, value)), method="secant",
+                           x0=predicted, x1=predicted + TRIVIAL_TANGENT_STEP * max(1.0, abs(predicted)),
+                           xtol=TRIVIAL_XTOL * max(1.0, abs(predicted)), maxiter=TRIVIAL_ITERATIONS)
+        if not (root.converged and np.isfinite(root.root)):
+            return None
+        trivial, p = _trivial_unknowns(extended, parameters, root.root)
+        solution = solution_from_states(extended, mesh, trivial.states(mesh), p, tol)
+    except (KeyError, ValueError, ArithmeticError):
+        return None
+    if not solution.converged:
+        return None
+    solution.message = TRIVIAL_MESSAGE
+    return solution

@@ -367,8 +367,9 @@ SETTING_KEYS: dict[str, tuple[ValueType, str]] = {
     "detect_folds": (Boolean(), "locate folds (LP)"),
     "detect_branch_points": (Boolean(), "locate simple branch points (BP, sign change of det)"),
     "detect_double_kernels": (Boolean(), "locate symmetry-induced double kernels (BP, minimum of sigma_min)"),
-    "stay_on_trivial": (Boolean(), "reject steps that leave the problem's trivial branch "
-                                   "(helices, straight rods, rings)"),
+    "stay_on_trivial": (Boolean(), "hold the branch to the problem's trivial branch (helices, straight rods, "
+                                   "rings): its correctors are the closed-form solutions, checked; steps that "
+                                   "leave it are rejected"),
     "variational_steps": (WHOLE, "Runge-Kutta steps (even) of the linearised problem at the first point, the located "
                                  "points and switching"),
     "detection_steps": (WHOLE, "Runge-Kutta steps (even) of the linearised problem at the accepted points (their test "

@@ -62,10 +62,12 @@ PARITY_RTOL = 1e-4
 #: each other).
 SCAN_SPACING = 0.05
 #: Runge-Kutta steps of the variational solutions of the tables' continuations and scans,
-#: extrapolated with half as many (:mod:`rodbvp.bvp.linearized`): the exponents reach |QL| ~ 25
-#: for the modes tabulated, and e^(QL t) over the rod comes out 5.4e-8 (real QL) and 5.8e-8
-#: (imaginary) off at 500 extrapolated steps, against 8.0e-8 and 8.1e-8 at the 1000 plain steps
-#: this replaced: an order inside the tables' 1e-6.
+#: extrapolated with half as many (:mod:`rodbvp.bvp.linearized`), where the Jacobians vary: the
+#: exponents reach |QL| ~ 25 for the modes tabulated, and e^(QL t) over the rod comes out 5.4e-8
+#: (real QL) and 5.8e-8 (imaginary) off at 500 extrapolated steps, an order inside the tables'
+#: 1e-6.  On the helices, whose Jacobians are constant in their frame, the shooting matrix is
+#: the exact exponential, and the steps only set the grid of the recorded variational solution
+#: (the first-order shapes, interpolated from it by cubics).
 VARIATIONAL_STEPS = 500
 #: Mesh of the linearised scans: the helix is exact on any mesh (its states are constant in
 #: the frame turning at tau0) and the variational solutions are integrated on their own
