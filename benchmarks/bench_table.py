@@ -16,12 +16,12 @@ from __future__ import annotations
 import argparse
 import os
 import time
-from concurrent.futures import ProcessPoolExecutor
 from pathlib import Path
 
 import numpy as np
 
 from rodbvp.tables import PAPER_ALPHAS, critical_twist_runs, critical_twist_table, to_markdown
+from rodbvp.workers import process_pool
 
 SUPPORTS = ("clamped", "pinned")
 
@@ -31,7 +31,7 @@ def main() -> None:
     parser.add_argument("--workers", type=int, default=os.cpu_count() or 1)
     parser.add_argument("--out", default=None, help="also write the table (CSV and Markdown) here")
     args = parser.parse_args()
-    with ProcessPoolExecutor(max_workers=args.workers) as executor:
+    with process_pool(args.workers) as executor:
         # warm every worker: compiled kernels from the cache, imports done
         critical_twist_runs(["I"], [1], [np.pi / 4], executor=executor)
         started = time.perf_counter()

@@ -32,7 +32,6 @@ from __future__ import annotations
 
 import copy
 import itertools
-import os
 import time
 import traceback
 from collections.abc import Mapping, Sequence
@@ -185,11 +184,9 @@ def sweep(config: Mapping | Path | str, axes: Mapping[str, Sequence] | Sequence[
     runs_root.mkdir(parents=True, exist_ok=True)
     own = executor is None
     if own:
-        import multiprocessing
-        from concurrent.futures import ProcessPoolExecutor
+        from rodbvp.workers import process_pool
 
-        executor = ProcessPoolExecutor(max_workers=max_workers or os.cpu_count() or 1,
-                                       mp_context=multiprocessing.get_context("spawn"))
+        executor = process_pool(max_workers, spawn=True)
     records: list[dict] = []
     try:
         futures = {executor.submit(_run_one, raw, str(runs_root / f"{index:04d}"), index, combinations[index]): index

@@ -106,9 +106,8 @@ def run(args: argparse.Namespace) -> int:
     except TableArgumentError as error:
         print(f"rodbvp table: {error}", file=sys.stderr)
         return 2
-    from concurrent.futures import ProcessPoolExecutor
-
     from rodbvp.tables.critical_twists import critical_twist_table, to_markdown
+    from rodbvp.workers import process_pool
 
     out = options.pop("out")
     try:
@@ -118,7 +117,7 @@ def run(args: argparse.Namespace) -> int:
         print(f"rodbvp table: --out: cannot write {out}: {error}", file=sys.stderr)
         return 2
     started = time.perf_counter()
-    with ProcessPoolExecutor(max_workers=args.jobs) as executor:
+    with process_pool(args.jobs) as executor:
         table = critical_twist_table(executor=executor, **options)
     table.to_csv(out, index=False, lineterminator="\n")
     markdown = out.with_suffix(".md")

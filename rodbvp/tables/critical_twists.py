@@ -22,9 +22,8 @@ local process pool by default).
 
 from __future__ import annotations
 
-import os
 from collections.abc import Iterable, Sequence
-from concurrent.futures import Executor, ProcessPoolExecutor
+from concurrent.futures import Executor
 
 import numpy as np
 import pandas as pd
@@ -32,6 +31,7 @@ import pandas as pd
 from rodbvp.exact.predictions import ROOTS, critical_twist, wavenumber, zeroth_order_loads
 from rodbvp.problems.helix_problems import FRAME_MIN_COS_ALPHA
 from rodbvp.tables.families import FAMILY_PROBLEM, SUPPORTS, Located, ProblemRun, critical_twists_of
+from rodbvp.workers import process_pool
 
 #: The paper's grid of tilts (Figs. 2 and 4-6).
 PAPER_ALPHAS = (np.pi / 64, np.pi / 8, np.pi / 4, 3 * np.pi / 8, np.pi / 2)
@@ -80,7 +80,7 @@ def critical_twist_runs(families: Sequence[str] = ("I", "II", "III"), modes: Ite
     limit = max(wavenumber(f, max(modes), length) for f in families) + WAVENUMBER_MARGIN / radius if families else 0.0
     tasks = _tasks(families, supports, list(alphas))
     own = executor is None
-    executor = ProcessPoolExecutor(max_workers=os.cpu_count() or 1) if own else executor
+    executor = process_pool() if own else executor
     try:
         futures = [executor.submit(_run, task, radius, chi3, limit) for task in tasks]
         return [future.result() for future in futures]

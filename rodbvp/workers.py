@@ -1,0 +1,31 @@
+"""Process pools for independent runs (tables, sweeps): a process per core, each with its BLAS
+limited to one thread.
+
+The rods' linear algebra is small -- shooting matrices of order 10 to 20, their SVDs and
+exponentials -- and there OpenBLAS's threads do not help, they contend: two table workers on
+two cores, each with its default threads, took about three times as long per run as with one
+thread each (the critical-twist table of ``benchmarks/bench_table.py``: 24.1 s against 6.3 s
+wall; one process alone is not slowed).  Each worker limits its thread pools with threadpoolctl
+on start, as joblib's and dask's workers do.
+"""
+
+from __future__ import annotations
+
+import multiprocessing
+import os
+from concurrent.futures import ProcessPoolExecutor
+
+from threadpoolctl import threadpool_limits
+
+
+def process_pool(max_workers: int | None = None, spawn: bool = False) -> ProcessPoolExecutor:
+    """A pool of ``max_workers`` processes (default: one per core) whose BLAS and OpenMP pools run
+    one thread; ``spawn``: start them fresh (no fork of the caller's state)."""
+    context = multiprocessing.get_context("spawn") if spawn else None
+    return ProcessPoolExecutor(max_workers=max_workers or os.cpu_count() or 1, mp_context=context,
+                               initializer=_one_thread)
+
+
+def _one_thread() -> None:
+    """A worker's start: its thread pools limited to one thread for its lifetime."""
+    threadpool_limits(limits=1)
