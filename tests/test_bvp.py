@@ -282,6 +282,18 @@ def test_sign_fixed_null_vectors_do_not_depend_on_their_computed_sign(rng):
         np.testing.assert_array_equal(np.abs(fixed), np.abs(vector))
 
 
+def test_sign_fixed_ties_between_mirrored_components_are_decided_by_position():
+    """An antisymmetric mode's two largest components are equal and opposite but for round-off:
+    whichever of them round-off makes the larger, the first of the pair is made positive."""
+    mode = np.sin(2 * np.pi * np.linspace(-0.5, 0.5, 41))  # antisymmetric: -0.5 .. 0.5
+    for bump in (1e-13, -1e-13):
+        bumped = mode.copy()
+        bumped[np.argmax(mode)] *= 1 + bump
+        for signed in (bumped, -bumped):
+            fixed = sign_fixed(signed)
+            assert fixed[np.argmax(np.abs(mode) >= np.abs(mode).max() * (1 - 1e-9))] > 0
+
+
 def test_exact_states_that_are_no_solution_are_flagged():
     helix = Helix(alpha=0.8, radius=1.0, chi3=0.7, s3=0.9)
     problem, (t, y, p) = clamped_helix(helix, nodes=401)

@@ -58,6 +58,11 @@ RICHARDSON_DIVISOR = 2.0 ** 4 - 1.0
 #: integration's own error at the continuation's steps (1e-13 to 1e-8), so that a test function
 #: does not jump where a branch passes from one to the other.
 CONSTANT_COEFFICIENTS_RTOL = 1e-12
+#: Components of a vector this close (relative) to its largest in size are as large
+#: (:func:`sign_fixed`): far above the round-off that separates the equal components of a
+#: symmetric mode (1e-15 to 1e-9 after the variational solution's interpolation), far below
+#: the differences between its distinct ones.
+SIGN_TIE_RTOL = 1e-6
 #: Mesh nodes compared first, before the full comparison (most solutions are not constant, and
 #: a few nodes tell; the ends and three between).
 CONSTANCY_PROBES = 5
@@ -166,13 +171,19 @@ def _local_cubic(history, direction, start, step, t):
 
 
 def sign_fixed(vector: np.ndarray) -> np.ndarray:
-    """``vector`` (any shape) with the sign that makes its largest component positive.
+    """``vector`` (any shape) with the sign that makes its largest component positive -- the
+    first, in order, of the components within SIGN_TIE_RTOL of the largest in size.
 
     A null vector's sign is arbitrary, and LAPACK's flips with the last bits of the matrix; the
-    largest component is the convention of scikit-learn's ``svd_flip`` (decided by round-off only
-    where two components are equally large)."""
+    largest component is the convention of scikit-learn's ``svd_flip``.  A mode symmetric or
+    antisymmetric about the rod's middle has its largest components in pairs, equal but for
+    round-off, and of opposite signs where it is antisymmetric: there the largest alone flipped
+    the families' first-order shapes between regenerations (family III n = 1 at alpha = pi/4:
+    0.90966901 twice)."""
     flat = np.asarray(vector).ravel()
-    return vector if flat[np.argmax(np.abs(flat))] > 0 else -vector
+    size = np.abs(flat)
+    decisive = flat[np.argmax(size >= (1.0 - SIGN_TIE_RTOL) * size.max())] if flat.size else 1.0
+    return vector if decisive >= 0 else -vector
 
 
 class StepsError(ValueError):
