@@ -11,11 +11,13 @@ on start, as joblib's and dask's workers do.
 
 from __future__ import annotations
 
+import importlib
 import multiprocessing
 import os
 from concurrent.futures import ProcessPoolExecutor
 
-from threadpoolctl import threadpool_limits
+#: The variables that set the thread pools of the BLAS and OpenMP libraries when they load.
+THREAD_VARIABLES = ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS")
 
 
 def process_pool(max_workers: int | None = None, spawn: bool = False) -> ProcessPoolExecutor:
@@ -27,5 +29,14 @@ def process_pool(max_workers: int | None = None, spawn: bool = False) -> Process
 
 
 def _one_thread() -> None:
-    """A worker's start: its thread pools limited to one thread for its lifetime."""
+    """A worker's start: its thread pools limited to one thread for its lifetime.  A spawned
+    worker has loaded no BLAS yet, and threadpoolctl limits only the libraries loaded: the
+    variables are set for those that load later, and numpy and scipy's linear algebra (each
+    with its own OpenBLAS) are loaded and limited now; a forked worker inherits them loaded."""
+    for variable in THREAD_VARIABLES:
+        os.environ[variable] = "1"
+    for library in ("numpy", "scipy.linalg"):
+        importlib.import_module(library)
+    from threadpoolctl import threadpool_limits
+
     threadpool_limits(limits=1)

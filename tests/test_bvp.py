@@ -7,7 +7,7 @@ from scipy.integrate import solve_ivp
 from rodbvp.bc import conditions as C
 from rodbvp.bvp.critical import locate_critical
 from rodbvp.bvp.critical import critical_points_along
-from rodbvp.bvp.linearized import DEFAULT_STEPS, StepsError, constant_jacobians, linearize, sign_fixed
+from rodbvp.bvp.linearized import DEFAULT_STEPS, MIN_STEPS, StepsError, constant_jacobians, linearize, sign_fixed
 from rodbvp.bvp.problem import BoundaryValueProblem, ProblemDefinitionError
 from rodbvp.bvp.solve import ConvergenceError, Solution, solution_from_states, solve
 from rodbvp.energy.models import anisotropic_kirchhoff, isotropic_kirchhoff
@@ -248,13 +248,13 @@ def test_extrapolated_shooting_matrix_converges_at_fifth_order():
 def test_constant_jacobians_give_the_exact_exponential():
     """Along the helix, whose Jacobians are constant in its frame, the shooting matrix is the
     matrix exponential's: it agrees with DOP853 to that integration's tolerance however few the
-    steps (two Runge-Kutta steps would be off by about 1e-2), and its error estimate is
-    round-off."""
+    steps (four Runge-Kutta steps, extrapolated, are 2.2e-2 off; sixteen 4.7e-5), and its error
+    estimate is round-off."""
     helix, _ = _helix_and_bent_curve()
     assert constant_jacobians(helix) is not None
     reference = _variational_matrix(helix)
     scale = np.abs(reference).max()
-    for steps in (2, 16, DEFAULT_STEPS):
+    for steps in (MIN_STEPS, 16, DEFAULT_STEPS):
         lin = linearize(helix, steps)
         assert np.abs(lin.matrix - reference).max() <= 1e-11 * scale
         assert np.linalg.norm(lin.truncation) <= 1e-12 * scale

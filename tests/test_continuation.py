@@ -18,6 +18,7 @@ from rodbvp.continuation import (
     Stop,
 )
 from rodbvp.continuation import segment as segment_module
+from rodbvp.continuation.analysis import null_space
 from rodbvp.continuation.arclength import ArclengthProblem
 from rodbvp.continuation.events import BP_DEGREE
 from rodbvp.continuation.points import BranchScales
@@ -335,7 +336,7 @@ def test_trivial_corrector_is_the_straight_rod_on_the_arclength_hyperplane():
     ds = 0.7
     exact = trivial_corrector(engine.extended, origin, origin.tangent, ds, scales, 1e-8, origin.solution.t)
     newton = correct(engine.extended, origin, origin.tangent, ds, scales, 1e-8, 1000)
-    assert exact is not None and exact.message == TRIVIAL_MESSAGE and newton.message != TRIVIAL_MESSAGE
+    assert exact is not None and exact.closed_form and exact.message == TRIVIAL_MESSAGE and not newton.closed_form
     condition = ArclengthProblem(engine.extended, origin.u, scales.weights * origin.tangent, ds).condition
     u = np.concatenate([exact.y[:, 0], exact.p])
     assert abs(condition(u)) <= 1e-14 * ds
@@ -344,17 +345,36 @@ def test_trivial_corrector_is_the_straight_rod_on_the_arclength_hyperplane():
     assert np.abs(exact(origin.solution.t) - newton(origin.solution.t)).max() <= 1e-10
 
 
-def test_a_wrong_trivial_solution_is_refused_and_newton_corrects():
-    """A closed form that is no solution (a straight rod under the wrong tension) fails the
-    corrector's checks: the trivial corrector gives none, and the step is Newton's."""
+@pytest.mark.parametrize("error", [1e-2, 1e-6])
+def test_a_wrong_trivial_solution_is_refused_and_newton_corrects(error):
+    """A closed form that is no solution (a straight rod under a tension ``error`` off) fails the
+    trivial corrector's round-off checks, also where it would pass the corrector tolerance's
+    (1e-3 at the loosest 1e-6): the trivial corrector gives none, and the step is Newton's."""
     problem, _ = elastica_pinned(5.0, nodes=41)
 
     def wrong(values):
         right = problem.trivial(values)
-        return right._replace(unknowns={"nu": right.unknowns["nu"] * 1.01})
+        return right._replace(unknowns={"nu": right.unknowns["nu"] * (1 + error)})
 
     engine, origin, scales = _straight_elastica_start(wrong)
-    assert trivial_corrector(engine.extended, origin, origin.tangent, 0.7, scales, 1e-8, origin.solution.t) is None
+    assert trivial_corrector(engine.extended, origin, origin.tangent, 0.7, scales, 1e-6, origin.solution.t) is None
     step = correct(engine.extended, origin, origin.tangent, 0.7, scales, 1e-8, 1000, trivial=True)
-    assert step.converged and step.message != TRIVIAL_MESSAGE
+    assert step.converged and not step.closed_form
     assert step.nu == pytest.approx(-step.parameters["P"], rel=1e-10)
+
+
+def test_the_trivial_corrector_keeps_to_its_step():
+    """Along a direction nearly normal to the trivial branch (the buckling mode at Euler's load,
+    tilted 1e-3 towards the branch) the arclength condition meets the straight rod only far
+    off, at P ~ 700: that root belongs to no step of this length, and the trivial corrector
+    gives none."""
+    problem, guess = elastica_pinned(np.pi ** 2, nodes=41)
+    engine = Continuation(problem, "P", ContinuationSettings(stay_on_trivial=True))
+    start = engine.start_point(guess)
+    scales = BranchScales.of(start)
+    origin = engine.analyse(start, None, scales)
+    mode = null_space(origin, scales, 1)[:, 0]
+    mode -= (mode @ origin.tangent) * origin.tangent
+    direction = mode / np.linalg.norm(mode) + 1e-3 * origin.tangent
+    direction /= np.linalg.norm(direction)
+    assert trivial_corrector(engine.extended, origin, direction, 0.1, scales, 1e-8, origin.solution.t) is None

@@ -49,9 +49,9 @@ DEFAULT_MESH = 41
 #: Runge-Kutta steps of the scan in :func:`critical_points_along` where the trivial state's
 #: Jacobians vary along the rod: it needs the sign of the determinant and the dips of sigma_min
 #: only; 400 steps (extrapolated) leave e^(QL t) over the rod 1.8e-7 off for |QL| = 25 (3.2e-6
-#: plain; modes up to QL/2 = 10.9 of the helix tables).  The trivial states of the shipped
-#: problems (straight rods, rings, helices in their frames) have constant Jacobians, and their
-#: shooting matrices are exact exponentials (:mod:`rodbvp.bvp.linearized`).
+#: plain; modes up to QL/2 = 10.9 of the helix tables).  The helices and straight rods in their
+#: frames have constant Jacobians, and their shooting matrices are exact exponentials
+#: (:mod:`rodbvp.bvp.linearized`); rings and twisted rods in the material frame do not.
 SCAN_STEPS = 400
 
 

@@ -15,9 +15,10 @@ helices at alpha = pi/4, pi/64, 1.3 and s3 = 1.2: 1.1e-13, 4.8e-12, 3.9e-12 agai
 4.8e-12, 4.0e-12 -- with the Jacobians at a third of the points and half the Runge-Kutta
 steps, but not at high ones (the helix at pi/64 and s3 = 3.6: 1.2e-8 against 3.7e-9), which
 is why the continuation's defaults extrapolate 1000 (ContinuationSettings.variational_steps).
-Where the Jacobians are constant along the solution -- the symmetric states (straight rod,
-ring, helix) in the frame in which they are constant (SPEC section 4), whose positions grow
-linearly but do not enter A -- the variational solution is the matrix exponential,
+Where the Jacobians are constant along the solution -- the straight rod and the helix in the
+frames in which they are constant (SPEC section 4), whose positions grow linearly but do not
+enter A; not the twisted ring, nor the twisted rod in the material frame, whose Jacobians turn
+along them -- the variational solution is the matrix exponential,
 [Phi | Psi](t) = the top rows of expm(Z (t + 1/2)) with Z = [[A, B], [0, 0]], exact to round-off
 (scipy's scaling and squaring) at the cost of one 14 x 14 exponential instead of two Runge-Kutta
 runs over 2N + 1 Jacobians (:func:`constant_jacobians` decides which).
@@ -63,6 +64,9 @@ CONSTANT_COEFFICIENTS_RTOL = 1e-12
 #: symmetric mode (1e-15 to 1e-9 after the variational solution's interpolation), far below
 #: the differences between its distinct ones.
 SIGN_TIE_RTOL = 1e-6
+#: Units in the last place of the largest state that a state's deviation from its line may
+#: reach however small its own size (:func:`_affine`).
+ROUNDOFF_ULPS = 16
 #: Mesh nodes compared first, before the full comparison (most solutions are not constant, and
 #: a few nodes tell; the ends and three between).
 CONSTANCY_PROBES = 5
@@ -190,11 +194,17 @@ class StepsError(ValueError):
     """A number of Runge-Kutta steps the extrapolated integration cannot take."""
 
 
+#: The fewest variational steps: the recorded solution is interpolated by the cubic through
+#: four grid points (:meth:`Linearization.perturbation`).
+MIN_STEPS = 4
+
+
 def check_steps(steps: int) -> None:
-    """Refuse a number of variational steps that is not even and >= 2 (:class:`StepsError`)."""
-    if isinstance(steps, bool) or not isinstance(steps, (int, np.integer)) or steps < 2 or steps % 2:
-        raise StepsError(f"the variational integration takes an even number of Runge-Kutta steps >= 2 (it is "
-                         f"extrapolated with half as many), got {steps!r}")
+    """Refuse a number of variational steps that is not even and >= MIN_STEPS (:class:`StepsError`)."""
+    if isinstance(steps, bool) or not isinstance(steps, (int, np.integer)) or steps < MIN_STEPS or steps % 2:
+        raise StepsError(f"the variational integration takes an even number of Runge-Kutta steps >= {MIN_STEPS} "
+                         f"(it is extrapolated with half as many, and its recorded solution interpolated by "
+                         f"cubics), got {steps!r}")
 
 
 @dataclass(frozen=True)
@@ -303,12 +313,15 @@ def linearize(solution: Solution, steps: int = DEFAULT_STEPS, record: bool = Fal
     constant = constant_jacobians(solution)
     history = propagator = None
     if constant is not None:
-        generator = np.zeros((n + constant[1].shape[1],) * 2)
-        generator[:n, :n], generator[:n, n:] = constant
+        jac_y, jac_p, spread = constant
+        generator = np.zeros((n + jac_p.shape[1],) * 2)
+        generator[:n, :n], generator[:n, n:] = jac_y, jac_p
         X = expm((T_END - T_START) * generator)[:n]
         # scaling and squaring is backward stable: its forward error is about eps times the
-        # condition of the exponential, ~ |Z|
-        correction = np.finfo(float).eps * max(1.0, np.linalg.norm(generator, 1)) * X
+        # condition of the exponential, ~ |Z|; the Jacobians' own spread along the solution
+        # (what constant_jacobians tolerated) perturbs Z by about spread |Z|
+        size = np.linalg.norm(generator, 1)
+        correction = (np.finfo(float).eps * max(1.0, size) + spread * size) * np.abs(X)
         t = np.linspace(T_START, T_END, steps + 1)
         if record:
             propagator = expm((T_END - T_START) / steps * generator)
@@ -327,15 +340,16 @@ def linearize(solution: Solution, steps: int = DEFAULT_STEPS, record: bool = Fal
         raise ValueError(f"{problem.name}: the linearised problem is not finite along this solution (the "
                          "equations are singular on it, e.g. |F| = 0 in the cylindrical formulation, where "
                          "the force axis is undefined)")
-    truncation = jb @ correction
+    truncation = np.abs(jb) @ np.abs(correction)
     _, sigma, vt = np.linalg.svd(matrix)
     if record:
         return Linearization(matrix, sigma, vt, n, t, history, truncation, propagator)
     return Linearization(matrix, sigma, vt, n, truncation=truncation)
 
 
-def constant_jacobians(solution: Solution) -> tuple[np.ndarray, np.ndarray] | None:
-    """(A, B) = (df/dy, df/dp) where they are constant along ``solution``, else None.
+def constant_jacobians(solution: Solution) -> tuple[np.ndarray, np.ndarray, float] | None:
+    """(A, B, spread) where A = df/dy and B = df/dp are constant along ``solution`` (``spread``:
+    their largest deviation from the first node's, relative to their largest entry), else None.
 
     They are compared at CONSTANCY_PROBES mesh nodes first (a solution that is not constant is
     told from a few), then at every node (to CONSTANT_COEFFICIENTS_RTOL), and the interpolant
@@ -346,12 +360,13 @@ def constant_jacobians(solution: Solution) -> tuple[np.ndarray, np.ndarray] | No
     which the interpolation alone makes.  The first node's Jacobians are returned."""
     problem, mesh, y = solution.problem, solution.t, solution.y
     probes = np.unique(np.linspace(0, mesh.size - 1, CONSTANCY_PROBES).round().astype(int))
-    if not _constant(*problem.fun_jac(mesh[probes], y[:, probes], solution.p)):
+    if not _spread(*problem.fun_jac(mesh[probes], y[:, probes], solution.p)) <= CONSTANT_COEFFICIENTS_RTOL:
         return None
     jac_y, jac_p = problem.fun_jac(mesh, y, solution.p)
-    if not (_constant(jac_y, jac_p) and _affine(solution, jac_y[:, :, 0])):
+    spread = _spread(jac_y, jac_p)
+    if not (spread <= CONSTANT_COEFFICIENTS_RTOL and _affine(solution, jac_y[:, :, 0])):
         return None
-    return np.array(jac_y[:, :, 0]), np.array(jac_p[:, :, 0])
+    return np.array(jac_y[:, :, 0]), np.array(jac_p[:, :, 0]), spread
 
 
 def _affine(solution: Solution, jacobian: np.ndarray) -> bool:
@@ -365,15 +380,18 @@ def _affine(solution: Solution, jacobian: np.ndarray) -> bool:
     terms = np.abs(jacobian) @ np.abs(y)
     size = np.maximum.reduce([np.abs(y).max(axis=1), np.abs(slopes).max(axis=1), terms.max(axis=1)])[:, None]
     line = y[:, :1] + slopes[:, :1] * (t - t[0])
-    tolerance = CONSTANT_COEFFICIENTS_RTOL * size
+    # a state that is 0 carries the round-off of the arithmetic it came from, which mixes it with
+    # the others (q0 of a nearly straight helix in the frame layout: 2e-16 against a row size
+    # that shrinks with alpha): ROUNDOFF_ULPS units of the largest state's last place at least
+    tolerance = CONSTANT_COEFFICIENTS_RTOL * size + ROUNDOFF_ULPS * np.finfo(float).eps * np.abs(y).max()
     return bool(np.all(np.abs(slopes - slopes[:, :1]) <= tolerance) and np.all(np.abs(y - line) <= tolerance))
 
 
-def _constant(jac_y: np.ndarray, jac_p: np.ndarray) -> bool:
-    """Whether every sample (last axis) of the generator Z = [[A, B], [0, 0]] equals the first to
-    CONSTANT_COEFFICIENTS_RTOL of its largest entry (one scale for both: a parameter that enters
-    only the end conditions has a column of B at round-off, 1e-31 on Greenhill's rod, whose
-    variation relative to itself is of order one)."""
+def _spread(jac_y: np.ndarray, jac_p: np.ndarray) -> float:
+    """The largest deviation of any sample (last axis) of the generator Z = [[A, B], [0, 0]] from
+    the first, relative to its largest entry (one scale for both: a parameter that enters only
+    the end conditions has a column of B at round-off, 1e-31 on Greenhill's rod, whose variation
+    relative to itself is of order one); NaN where they are not finite."""
     scale = max(np.abs(jac_y).max(initial=0.0), np.abs(jac_p).max(initial=0.0))
-    return all(np.abs(jac - jac[:, :, :1]).max(initial=0.0) <= CONSTANT_COEFFICIENTS_RTOL * scale
-               for jac in (jac_y, jac_p))
+    deviation = max(np.abs(jac - jac[:, :, :1]).max(initial=0.0) for jac in (jac_y, jac_p))
+    return float(deviation / scale) if scale > 0 else float(deviation)

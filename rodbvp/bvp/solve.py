@@ -70,6 +70,8 @@ class Solution:
     failure: str = ""
     #: solve_bvp's RMS relative residual on each mesh interval (None for unsolved states)
     interval_residuals: np.ndarray | None = None
+    #: states given in closed form (the problem's trivial solution), exact on their mesh
+    closed_form: bool = False
 
     def __post_init__(self) -> None:
         # cubic Hermite interpolant with the ODE's own slopes (solve_bvp's sol is the same)

@@ -55,7 +55,7 @@ from rodbvp.continuation.points import (
 )
 from rodbvp.continuation.segment import Segment
 from rodbvp.continuation.settings import ContinuationSettings
-from rodbvp.continuation.step import TRIVIAL_MESSAGE, correct, step_offset, trivial_offset, trivial_tangent
+from rodbvp.continuation.step import correct, step_offset, trivial_offset, trivial_tangent
 
 #: Points at the end of a branch that keep their variational solutions (a few MB each for a
 #: frame layout): the step loop predicts from the last and the one before, locates on segments
@@ -425,7 +425,7 @@ class Continuation:
         s = self.settings
         if not s.adapt_tol:
             return new
-        if new.solution.message == TRIVIAL_MESSAGE:
+        if new.solution.closed_form:
             new.error = 0.0
             return new
         problem = ArclengthProblem(self.extended, origin.u, scales.weights * origin.tangent, ds)

@@ -28,8 +28,11 @@ CONTINUATION_VARIATIONAL_STEPS = 1000
 #: than the 500 plain steps this replaced: 7.5e-8 against 3.6e-5 on the buckled elastica at 70,
 #: 6.2e-11 against 7.9e-9 on the Greenhill rod, 1.2e-8 against 3.0e-7 on the helix at pi/64 and
 #: s3 = 3.6.  The accepted points also set where the segments lie and their correctors' start,
-#: and at alpha = pi/64, where the location is noise-limited, 250 extrapolated steps moved
-#: family II's n = 7 point of problem (b) by 1.7e-8 (500: 7.2e-9; 500 plain: 3.7e-9).
+#: and at alpha = pi/64, where Newton's correctors make the location noise-limited, 250
+#: extrapolated steps moved family II's n = 7 point of problem (b) by 1.7e-8 (500: 7.2e-9; 500
+#: plain: 3.7e-9).  Symmetric states need none of this: their shooting matrices are exact
+#: exponentials, and held to their trivial branch (stay_on_trivial) that point comes out 1.1e-12
+#: from the prediction.
 CONTINUATION_DETECTION_STEPS = CONTINUATION_VARIATIONAL_STEPS // 2
 #: The name of the self-contact event (``contact_thickness``).
 CONTACT_EVENT = "contact"
@@ -89,8 +92,9 @@ class ContinuationSettings:
     stay_on_trivial: bool = False
     #: Runge-Kutta steps of the variational solution at every point (fewer than the
     #: linearised-problem default: the tests only need its sign and smoothness, and the
-    #: located points keep ~1e-10 relative accuracy); on symmetric states (constant
-    #: Jacobians) the solution is the exact exponential and the steps only set its grid
+    #: located points keep ~1e-10 relative accuracy); on states with constant Jacobians
+    #: (helices, straight rods) the shooting matrix is the exact exponential and the steps set
+    #: the grid from which the recorded solution is interpolated
     variational_steps: int = CONTINUATION_VARIATIONAL_STEPS
     #: Runge-Kutta steps at the accepted points of a branch: their test functions only bracket
     #: special points (by their signs and dips), their tangents and variational solutions are

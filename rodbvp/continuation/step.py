@@ -158,6 +158,16 @@ TRIVIAL_XTOL = 4 * np.finfo(float).eps
 TRIVIAL_ITERATIONS = 10
 #: The message of a corrector that is the problem's trivial solution.
 TRIVIAL_MESSAGE = "the problem's trivial solution"
+#: A trivial solution is the corrector only where every check of it (ODE and end-condition
+#: residuals, first-integral drifts, |q| = 1) is below this: a closed form meets its equations to
+#: round-off (at most 7e-16 on the shipped problems' trivial branches), and one that is off by
+#: more is wrong there, whatever the corrector tolerance would let pass (at 1e-6: 1e-3).
+TRIVIAL_RESIDUAL = 1e-12
+#: How far (in the branch's scaled parameter, in units of |ds|) the trivial corrector's
+#: parameter may lie from the origin's: a step of scaled length ds moves it by at most about ds
+#: (by ds / cos(turn) along a secant that turns from the tangent); a root farther off belongs
+#: to no step of this length.
+TRIVIAL_REACH = 2.0
 
 
 def trivial_tangent(solution: Solution, scales: BranchScales) -> np.ndarray | None:
@@ -204,7 +214,8 @@ def trivial_corrector(extended: BoundaryValueProblem, origin: Point, direction: 
     along the bifurcation mode near a branch point (1e-9 of the helix at alpha = pi/64 next to
     its critical twists); and it costs a few evaluations of a closed form.  None (Newton then
     corrects) where the trivial solution does not give every unknown, the condition has no root
-    next to the prediction, or the states fail the checks."""
+    within TRIVIAL_REACH |ds| of the origin in the scaled parameter, or the states miss
+    TRIVIAL_RESIDUAL in any check."""
     condition = ArclengthProblem(extended, origin.u, scales.weights * direction, ds).condition
     parameters = origin.solution.parameters
     predicted = origin.parameter + ds * direction[-1] / scales.weights[-1]
@@ -212,13 +223,14 @@ def trivial_corrector(extended: BoundaryValueProblem, origin: Point, direction: 
         root = root_scalar(lambda value: condition(_trivial_u(extended, parameters, value)), method="secant",
                            x0=predicted, x1=predicted + TRIVIAL_TANGENT_STEP * max(1.0, abs(predicted)),
                            xtol=TRIVIAL_XTOL * max(1.0, abs(predicted)), maxiter=TRIVIAL_ITERATIONS)
-        if not (root.converged and np.isfinite(root.root)):
+        reach = TRIVIAL_REACH * abs(ds) / scales.weights[-1]
+        if not (root.converged and np.isfinite(root.root) and abs(root.root - origin.parameter) <= reach):
             return None
         trivial, p = _trivial_unknowns(extended, parameters, root.root)
         solution = solution_from_states(extended, mesh, trivial.states(mesh), p, tol)
     except (KeyError, ValueError, ArithmeticError):
         return None
-    if not solution.converged:
+    if not (solution.converged and max(solution.diagnostics.values()) <= TRIVIAL_RESIDUAL):
         return None
-    solution.message = TRIVIAL_MESSAGE
+    solution.message, solution.closed_form = TRIVIAL_MESSAGE, True
     return solution
