@@ -396,3 +396,13 @@ def test_quaternion_differences_are_refused_in_a_twist_free_layout():
                   + C.closed() + C.value("theta", "start", 0.0))
     with pytest.raises(ProblemDefinitionError, match="end_rotation"):
         BoundaryValueProblem(equations, conditions, {"nu": 0.0, "L": 1.0})
+
+
+@pytest.mark.parametrize("alpha", [1e-3, 1e-2, np.pi / 64])
+def test_nearly_straight_helices_in_the_frame_layout_count_as_constant(alpha):
+    """The exact clamped and pinned helices at small tilts have constant Jacobians: q0 is 0 with
+    2e-16 of round-off against a row size that shrinks with alpha, which is measured against
+    the largest state (they were refused below alpha = 0.028)."""
+    for builder in (clamped_helix, pinned_helix):
+        problem, (t, y, p) = builder(Helix(alpha=alpha, radius=1.0, chi3=0.7, s3=0.9))
+        assert constant_jacobians(solution_from_states(problem, t, y, p)) is not None
