@@ -12,6 +12,7 @@ from the default ``tol``); the baseline's solve_bvp runs at tol = TOL.
 
 from __future__ import annotations
 
+import argparse
 import time
 
 import numpy as np
@@ -94,6 +95,7 @@ def _timed(fn, *args):
 
 
 def main() -> None:
+    argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter).parse_args()
     rodbvp_branch()  # compile / load the cache
     (trivial, buckled), fast = _timed(rodbvp_branch)
     (m_trivial, m_buckled), material = _timed(rodbvp_branch, False)

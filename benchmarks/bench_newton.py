@@ -17,6 +17,7 @@ midpoints of the fine check grid) by scipy's ``CubicHermiteSpline`` and by
 
 from __future__ import annotations
 
+import argparse
 import statistics
 import time
 
@@ -55,6 +56,7 @@ def timed(function) -> tuple[float, object]:
 
 
 def main() -> None:
+    argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter).parse_args()
     print(f"round-off on a fixed mesh from a solution at tol = {TOL:g}; median of {REPEAT}")
     for name, problem, guess in cases():
         solution = solve(problem, guess, tol=TOL)

@@ -8,6 +8,7 @@ the ratio of their times is printed.
 
 from __future__ import annotations
 
+import argparse
 import time
 
 import numpy as np
@@ -46,6 +47,7 @@ def numpy_rhs(chi3: float, c3: float, length: float):
 
 
 def main() -> None:
+    argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter).parse_args()
     helix = Helix(alpha=0.7, radius=1.0, chi3=2 / 3, s3=1.0)
     problem, (t, y, p) = clamped_helix(helix, nodes=101)
     guess = y.copy()
