@@ -215,7 +215,10 @@ def trivial_corrector(extended: BoundaryValueProblem, origin: Point, direction: 
     its critical twists); and it costs a few evaluations of a closed form.  None (Newton then
     corrects) where the trivial solution does not give every unknown, the condition has no root
     within TRIVIAL_REACH |ds| of the origin in the scaled parameter, or the states miss
-    TRIVIAL_RESIDUAL in any check."""
+    TRIVIAL_RESIDUAL in any check -- a wrong closed form, or a right one in a frame where it is
+    not constant, whose cubic interpolant between the nodes is not exact (the twisted straight
+    rod in the material frame, its quaternion turning at kappa3: ODE residual 3e-11 at twist
+    0.5, 4e-8 at 3 and 2e-6 at 8 on 101 nodes)."""
     condition = ArclengthProblem(extended, origin.u, scales.weights * direction, ds).condition
     parameters = origin.solution.parameters
     predicted = origin.parameter + ds * direction[-1] / scales.weights[-1]
