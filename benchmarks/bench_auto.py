@@ -48,8 +48,9 @@ material-frame layout.
 ``--trivial`` holds rodbvp's straight branches to the problems' closed-form trivial branches
 (``stay_on_trivial``), as a user who knows them would; AUTO has no such option.  The elastica's
 straight rod is then its own corrector; Greenhill's twisted rod, in the material frame, turns
-along the rod, its closed form is not exact on the mesh between the nodes, and Newton corrects
-it as without the option.
+along the rod, its closed form's interpolant is not exact between the nodes, and beyond the
+first small twists (ODE residual 3e-11 at twist 0.5, 4e-8 at 3) Newton corrects it as without
+the option.
 
     AUTO_DIR=/path/to/auto-07p python benchmarks/bench_auto.py [--repeat 3] [--tol 1e-8] [--trivial]
 """

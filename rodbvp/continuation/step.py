@@ -159,10 +159,12 @@ TRIVIAL_ITERATIONS = 10
 #: The message of a corrector that is the problem's trivial solution.
 TRIVIAL_MESSAGE = "the problem's trivial solution"
 #: A trivial solution is the corrector only where every check of it (ODE and end-condition
-#: residuals, first-integral drifts, |q| = 1) is below this: a closed form meets its equations to
-#: round-off (at most 7e-16 on the shipped problems' trivial branches), and one that is off by
-#: more is wrong there, whatever the corrector tolerance would let pass (at 1e-6: 1e-3).
-TRIVIAL_RESIDUAL = 1e-12
+#: residuals, first-integral drifts, |q| = 1) is below this, two orders inside the accuracy
+#: policy's 1e-8, whatever the corrector tolerance would let pass (at 1e-6: 1e-3).  The exact
+#: helices meet it with room (2.7e-13 at alpha = pi/4, 2.3e-13 at pi/128, 7.6e-12 at pi/1024,
+#: over problems (a)-(c) and s3 up to 8); a straight rod under a tension 1e-6 off does not (its
+#: end condition misses by 5e-6).
+TRIVIAL_RESIDUAL = 1e-10
 #: How far (in the branch's scaled parameter, in units of |ds|) the trivial corrector's
 #: parameter may lie from the origin's: a step of scaled length ds moves it by at most about ds
 #: (by ds / cos(turn) along a secant that turns from the tangent); a root farther off belongs
@@ -218,7 +220,7 @@ def trivial_corrector(extended: BoundaryValueProblem, origin: Point, direction: 
     TRIVIAL_RESIDUAL in any check -- a wrong closed form, or a right one in a frame where it is
     not constant, whose cubic interpolant between the nodes is not exact (the twisted straight
     rod in the material frame, its quaternion turning at kappa3: ODE residual 3e-11 at twist
-    0.5, 4e-8 at 3 and 2e-6 at 8 on 101 nodes)."""
+    0.5, 4e-8 at 3 and 2e-6 at 8 on 101 nodes, so that only its first stretch is taken)."""
     condition = ArclengthProblem(extended, origin.u, scales.weights * direction, ds).condition
     parameters = origin.solution.parameters
     predicted = origin.parameter + ds * direction[-1] / scales.weights[-1]
