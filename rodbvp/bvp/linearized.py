@@ -53,11 +53,11 @@ DEFAULT_STEPS = 2000
 #: Richardson's divisor for the classical Runge-Kutta scheme (order 4) between N and N/2 steps.
 RICHARDSON_DIVISOR = 2.0 ** 4 - 1.0
 #: The Jacobians along a solution are constant when no entry of A = df/dy and B = df/dp differs
-#: from the first sample's by more than this times their largest entry.  Exact symmetric states differ by
-#: 4e-16 (helix at alpha = pi/4) to 5e-14 (pi/64, the round-off of their rotations); a solution
-#: that wanders further keeps the Runge-Kutta integration, and the tolerance sits far below that
-#: integration's own error at the continuation's steps (1e-13 to 1e-8), so that a test function
-#: does not jump where a branch passes from one to the other.
+#: from the first sample's by more than this times their largest entry.  Exact symmetric states
+#: differ by 4e-16 (helix at alpha = pi/4) to 5e-14 (pi/64, the round-off of their rotations);
+#: a solution that wanders further keeps the Runge-Kutta integration, and the tolerance sits far
+#: below that integration's own error at the continuation's steps (1e-13 to 1e-8), so that a
+#: test function does not jump where a branch passes from one to the other.
 CONSTANT_COEFFICIENTS_RTOL = 1e-12
 #: Components of a vector this close (relative) to its largest in size are as large
 #: (:func:`sign_fixed`): far above the round-off that separates the equal components of a
@@ -375,8 +375,7 @@ def _affine(solution: Solution, jacobian: np.ndarray) -> bool:
     is that line), to CONSTANT_COEFFICIENTS_RTOL of the state's size.  A slope is a sum of terms
     of the size of |A| |y| (``jacobian``: A at a node), whose round-off it carries: the shear
     rate dS2 of a helix is 0 from terms of order one, and comes out 4e-14."""
-    t, y = solution.t, solution.y
-    _, slopes = solution.with_derivatives(t)
+    t, y, slopes = solution.t, solution.y, solution.slopes
     terms = np.abs(jacobian) @ np.abs(y)
     size = np.maximum.reduce([np.abs(y).max(axis=1), np.abs(slopes).max(axis=1), terms.max(axis=1)])[:, None]
     line = y[:, :1] + slopes[:, :1] * (t - t[0])

@@ -91,6 +91,11 @@ class Solution:
         """States at t in [-1/2, 1/2] (the solution as a callable)."""
         return self._interpolant(t)
 
+    @property
+    def slopes(self) -> np.ndarray:
+        """dy/dt at the mesh nodes: the ODE's right-hand side there, the interpolant's slopes."""
+        return self._interpolant.slopes
+
     def with_derivatives(self, t: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """(states, their t-derivatives) at t (the interpolant's, not the right-hand side's)."""
         return self._interpolant.with_derivatives(t)

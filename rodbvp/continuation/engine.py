@@ -465,7 +465,7 @@ class Continuation:
         if offset > np.tan(s.max_turn):
             return None, (f"the corrector landed {offset:.3g} ds off the tangent line (> tan(max_turn) = "
                           f"{np.tan(s.max_turn):.3g}): a jump to another branch")
-        if self._held_to_trivial(switched):
+        if self._held_to_trivial(switched) and not solution.closed_form:  # a closed form is at distance 0
             distance = trivial_offset(solution, scales)
             limit = TRIVIAL_FACTOR * (s.accuracy if s.adapt_tol else s.tol)
             if distance > limit:

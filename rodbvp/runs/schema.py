@@ -370,10 +370,10 @@ SETTING_KEYS: dict[str, tuple[ValueType, str]] = {
     "stay_on_trivial": (Boolean(), "hold the branch to the problem's trivial branch (helices, straight rods, "
                                    "rings): its correctors are the closed-form solutions, checked; steps that "
                                    "leave it are rejected"),
-    "variational_steps": (WHOLE, "Runge-Kutta steps (even, >= 4) of the linearised problem at the first point, the located "
-                                 "points and switching"),
-    "detection_steps": (WHOLE, "Runge-Kutta steps (even, >= 4) of the linearised problem at the accepted points (their test "
-                               "functions bracket special points)"),
+    "variational_steps": (WHOLE, "Runge-Kutta steps (even, >= 4) of the linearised problem at the first point, "
+                                 "the located points and switching"),
+    "detection_steps": (WHOLE, "Runge-Kutta steps (even, >= 4) of the linearised problem at the accepted points "
+                               "(their test functions bracket special points)"),
     "stop_at": (Subset(("LP", "BP")), "end the branch at its first located special point of these types"),
     "contact_thickness": (POSITIVE, "the rod's thickness: self-contact is located (the event column `contact`, "
                                     "the gap less the thickness) and ends the branch (default: not watched)"),
