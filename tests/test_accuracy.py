@@ -7,7 +7,8 @@ import numpy as np
 import pytest
 
 from rodbvp.continuation import Continuation, ContinuationSettings
-from rodbvp.continuation.accuracy import TIGHTEST_TOL, coarse_mesh
+from rodbvp.continuation.accuracy import TIGHTEST_TOL, coarse_mesh, error_estimate
+from rodbvp.continuation.arclength import ArclengthProblem
 from rodbvp.problems.straight_rod import elastica_load, elastica_pinned
 
 #: The pinned elastica's ends touch at this load on its first buckled branch (elliptic
@@ -63,6 +64,22 @@ def test_the_tolerance_follows_the_accuracy(buckled):
     assert TIGHTEST_TOL <= tols.min() and tols.max() <= ContinuationSettings().tol
     if accuracy < ContinuationSettings().tol:  # asked for more than the loosest corrector gives
         assert tols.nunique() > 1 and tols.min() < ContinuationSettings().tol
+
+
+def test_states_exact_on_every_mesh_are_not_estimated(buckled):
+    """The straight rod has constant Jacobians and an affine interpolant: its points are given
+    error 0 without the coarse-mesh estimate, which would only find round-off there (computed
+    here for every such point); the buckled rod is no such state and keeps its estimates."""
+    accuracy, straight, branch = buckled
+    regular = [pt for pt in straight.points if not pt.type]
+    assert len(regular) > 5
+    for point in regular:
+        assert point.linearization.constant_coefficients and point.error == 0.0
+        itself = ArclengthProblem(point.solution.problem, point.u, straight.scales.weights * point.tangent, 0.0)
+        assert error_estimate(itself, point.solution, straight.scales, point.tol) <= 1e-14
+    moved = [pt for pt in branch.points if not pt.type and pt.parameter > np.pi ** 2 + 1e-6]
+    assert moved and not any(pt.linearization.constant_coefficients for pt in moved)
+    assert all(pt.error > 0.0 for pt in moved)
 
 
 def test_branch_points_within_1e8(buckled):

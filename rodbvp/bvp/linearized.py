@@ -226,6 +226,13 @@ class Linearization:
     #: With constant coefficients, expm(Z h) on the grid t (in place of the history, which it
     #: gives one perturbation at a time: :meth:`perturbation`), when recorded.
     propagator: np.ndarray | None = None
+    #: Whether the Jacobians are constant along the solution and its interpolant affine
+    #: (:func:`constant_jacobians`): then the solution is exact on its mesh as well.  The
+    #: collocation equations hold for an affine y(t) with y' = f(y(t)) constant -- the
+    #: Hermite midpoint is the line's and Simpson's rule integrates a constant exactly -- so
+    #: on every mesh the collocation solution is that state itself, and its discretisation
+    #: error is round-off.
+    constant_coefficients: bool = False
 
     @property
     def recorded(self) -> bool:
@@ -342,9 +349,10 @@ def linearize(solution: Solution, steps: int = DEFAULT_STEPS, record: bool = Fal
                          "the force axis is undefined)")
     truncation = np.abs(jb) @ np.abs(correction)
     _, sigma, vt = np.linalg.svd(matrix)
+    exact = constant is not None
     if record:
-        return Linearization(matrix, sigma, vt, n, t, history, truncation, propagator)
-    return Linearization(matrix, sigma, vt, n, truncation=truncation)
+        return Linearization(matrix, sigma, vt, n, t, history, truncation, propagator, exact)
+    return Linearization(matrix, sigma, vt, n, truncation=truncation, constant_coefficients=exact)
 
 
 def constant_jacobians(solution: Solution) -> tuple[np.ndarray, np.ndarray, float] | None:

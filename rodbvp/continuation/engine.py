@@ -420,12 +420,15 @@ class Continuation:
         """``new`` (the corrector at ``ds`` along ``origin``'s tangent) with adapt_tol: with its
         estimated error, corrected again at a tighter tolerance where that exceeds the accuracy
         (and re-analysed with ``steps`` Runge-Kutta steps, as ``new`` was).  A trivial solution
-        (:func:`~rodbvp.continuation.step.trivial_corrector`) is exact on its mesh, which the
-        coarse-mesh estimate would only confirm: its error is 0."""
+        (:func:`~rodbvp.continuation.step.trivial_corrector`) and a state with constant
+        Jacobians and an affine interpolant (the straight rod and the helix in their frames:
+        :attr:`~rodbvp.bvp.linearized.Linearization.constant_coefficients`, which its analysis
+        found) are exact on every mesh, which the coarse-mesh estimate would only confirm: their
+        error is 0."""
         s = self.settings
         if not s.adapt_tol:
             return new
-        if new.solution.closed_form:
+        if new.solution.closed_form or new.linearization.constant_coefficients:
             new.error = 0.0
             return new
         problem = ArclengthProblem(self.extended, origin.u, scales.weights * origin.tangent, ds)
