@@ -1,9 +1,11 @@
 """The compiled cubic Hermite interpolant against scipy's CubicHermiteSpline (solve_bvp's own
-continuous solution) and against cubics, which it reproduces exactly."""
+continuous solution) and against cubics, which it reproduces exactly; the quintic one (values,
+slopes and second derivatives: the continuous solution at collocation order 6) against scipy's
+``BPoly.from_derivatives`` and against quintics."""
 
 import numpy as np
 import pytest
-from scipy.interpolate import CubicHermiteSpline
+from scipy.interpolate import BPoly, CubicHermiteSpline
 
 from rodbvp.bvp.hermite import HermiteInterpolant
 
@@ -31,6 +33,38 @@ def test_values_and_slopes_are_scipys(nodes_and_data, points):
     assert np.array_equal(HermiteInterpolant(t, y, slopes)(x), values)
 
 
+@pytest.mark.parametrize("points", ["increasing", "shuffled", "outside"])
+def test_quintic_values_and_slopes_are_scipys(nodes_and_data, points):
+    t, y, slopes = nodes_and_data
+    curvatures = np.random.default_rng(5).normal(size=y.shape)
+    x = np.linspace(-0.5, 0.5, 301)
+    if points == "shuffled":
+        x = np.random.default_rng(4).permutation(x)
+    elif points == "outside":  # both extrapolate with the end intervals' quintics
+        x = np.array([-0.52, -0.5, 0.5, 0.51, t[5], t[5] - 1e-3])
+    references = [BPoly.from_derivatives(t, np.stack([y[r], slopes[r], curvatures[r]], axis=1)) for r in range(4)]
+    expected = np.array([ref(x) for ref in references])
+    expected_slopes = np.array([ref(x, 1) for ref in references])
+    values, derivatives = HermiteInterpolant(t, y, slopes, curvatures).with_derivatives(x)
+    scale = np.abs(expected).max() + np.abs(expected_slopes).max()
+    assert np.abs(values - expected).max() <= 1e-12 * scale
+    assert np.abs(derivatives - expected_slopes).max() <= 1e-12 * scale
+
+
+def test_a_quintic_is_reproduced_with_its_derivatives():
+    t = np.array([-0.5, -0.3, 0.05, 0.5])
+    coefficients = np.array([[1.0, -2.0, 0.5, 3.0, -1.5, 2.0], [0.0, 1.0, 0.0, -4.0, 0.0, 5.0]])
+
+    def quintic(x, derivative=0):
+        poly = [np.polynomial.Polynomial(c).deriv(derivative) for c in coefficients]
+        return np.array([p(x) for p in poly])
+
+    x = np.linspace(-0.5, 0.5, 41)
+    values, derivatives = HermiteInterpolant(t, quintic(t), quintic(t, 1), quintic(t, 2)).with_derivatives(x)
+    assert np.abs(values - quintic(x)).max() < 1e-13
+    assert np.abs(derivatives - quintic(x, 1)).max() < 1e-12
+
+
 def test_a_cubic_is_reproduced_with_its_slope():
     t = np.array([-0.5, -0.2, 0.1, 0.5])
     coefficients = np.array([[1.0, -2.0, 0.5, 3.0], [0.0, 1.0, 0.0, -4.0]])  # c0 + c1 x + c2 x^2 + c3 x^3
@@ -53,14 +87,17 @@ def test_shapes_follow_the_points(nodes_and_data):
     assert np.allclose(interpolant(t), y, rtol=0, atol=1e-15)
 
 
-@pytest.mark.parametrize("bad", ["short", "unsorted", "mismatch"])
+@pytest.mark.parametrize("bad", ["short", "unsorted", "mismatch", "curvatures"])
 def test_bad_nodes_are_refused(nodes_and_data, bad):
     t, y, slopes = nodes_and_data
+    curvatures = None
     if bad == "short":
         t, y, slopes = t[:1], y[:, :1], slopes[:, :1]
     elif bad == "unsorted":
         t = t[::-1]
-    else:
+    elif bad == "mismatch":
         slopes = slopes[:, :-1]
+    else:
+        curvatures = slopes[:, :-1]
     with pytest.raises(ValueError):
-        HermiteInterpolant(t, y, slopes)
+        HermiteInterpolant(t, y, slopes, curvatures)
