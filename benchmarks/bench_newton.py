@@ -26,9 +26,10 @@ from scipy.integrate import solve_bvp
 from scipy.interpolate import CubicHermiteSpline
 from scipy.sparse.linalg import splu
 
-from rodbvp.bvp.collocation import CollocationSystem, newton_on_mesh
+from rodbvp.bvp.collocation import newton_on_mesh
 from rodbvp.bvp.hermite import HermiteInterpolant
 from rodbvp.bvp.problem import T_END, T_START
+from rodbvp.bvp.schemes import CollocationSystem
 from rodbvp.bvp.solve import CHECK_POINTS, SOLVE_BVP_ROUNDOFF_TOL, solve
 from rodbvp.exact.helix import Helix
 from rodbvp.problems.helix_problems import clamped_helix

@@ -26,10 +26,11 @@ def _distance_from_exact(load: float, end_rotation: float) -> float:
     return abs(load / elastica_load(theta) - 1.0) / np.hypot(1.0, slope)
 
 
-@pytest.fixture(scope="module", params=[1e-6, 1e-8])
+@pytest.fixture(scope="module", params=[(1e-6, 4), (1e-8, 4), (1e-8, 6)], ids=lambda p: f"{p[0]:g}-order{p[1]}")
 def buckled(request):
-    accuracy = request.param
+    accuracy, order = request.param
     problem, guess = elastica_pinned(0.0, nodes=101)
+    problem = problem.with_collocation_order(order)
     settings = ContinuationSettings(ds=1.0, ds_max=5.0, max_steps=40, bounds=(-1.0, 50.0), accuracy=accuracy)
     engine = Continuation(problem, "P", settings)
     straight = engine.run(engine.start_point(guess))
@@ -56,14 +57,18 @@ def test_every_stored_point_meets_the_accuracy(buckled):
 
 def test_the_tolerance_follows_the_accuracy(buckled):
     """The tolerance is chosen, not fixed: it stays at tol on the straight rod (exact on any
-    mesh) and settles, on the buckled branch, where the error meets the accuracy."""
+    mesh) and settles, on the buckled branch, where the error meets the accuracy; at collocation
+    order 6 the loosest tolerance already meets 1e-8 there, on meshes a fraction of order 4's."""
     accuracy, straight, branch = buckled
     loosest = straight.frame["tol"].astype(float)
     assert (loosest[straight.frame["type"] == ""] == ContinuationSettings().tol).all()
     tols = branch.frame["tol"].astype(float)
     assert TIGHTEST_TOL <= tols.min() and tols.max() <= ContinuationSettings().tol
-    if accuracy < ContinuationSettings().tol:  # asked for more than the loosest corrector gives
-        assert tols.nunique() > 1 and tols.min() < ContinuationSettings().tol
+    nodes = max(point.solution.t.size for point in branch.points)
+    if branch.points[0].solution.problem.collocation_order == 6:
+        assert tols.min() > accuracy and nodes < 150
+    elif accuracy < ContinuationSettings().tol:  # asked for more than the loosest corrector gives
+        assert tols.nunique() > 1 and tols.min() < ContinuationSettings().tol and nodes > 300
 
 
 def test_states_exact_on_every_mesh_are_not_estimated(buckled):

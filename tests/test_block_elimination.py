@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 
 from rodbvp.bvp.block_elimination import SingularJacobianError, block_lu
-from rodbvp.bvp.collocation import CollocationJacobian
+from rodbvp.bvp.schemes import CollocationJacobian
 
 
 def _random_jacobian(rng, m, n, k, separated=False, zero_diagonal=False):

@@ -1,11 +1,18 @@
 """The fixed-mesh Newton solver against solve_bvp (the same discretisation, solved
-independently) and against finite differences of its own residual."""
+independently) and against finite differences of its own residual; the sixth-order collocation
+(MIRK6, quintic continuous solution) against finite differences, the exact elastica and the
+order it claims."""
+
+import functools
 
 import numpy as np
 import pytest
 from scipy.integrate import solve_bvp
+from scipy.optimize import brentq
 
-from rodbvp.bvp.collocation import CollocationSystem, newton_on_mesh
+from rodbvp.bvp.collocation import newton_on_mesh
+from rodbvp.bvp.problem import COLLOCATION_ORDERS, ProblemDefinitionError
+from rodbvp.bvp.schemes import CollocationSystem
 from rodbvp.bvp.solve import solve
 from rodbvp.exact.helix import Helix
 from rodbvp.problems.helix_problems import clamped_helix
@@ -37,10 +44,12 @@ def _twisted_rod():
 CASES = {"elastica": _buckled_elastica, "helix": _twisted_helix, "greenhill": _twisted_rod}
 
 
+@pytest.mark.parametrize("order", COLLOCATION_ORDERS)
 @pytest.mark.parametrize("case", CASES)
-def test_collocation_jacobian_matches_finite_differences(case, rng):
+def test_collocation_jacobian_matches_finite_differences(case, order, rng):
     problem, solution = CASES[case]()
     assert solution.converged, solution.failure
+    problem = problem.with_collocation_order(order)
     system = CollocationSystem(problem, solution.t)
     y = solution.y + 1e-3 * rng.standard_normal(solution.y.shape)  # off the solution, all blocks at work
     p = solution.p * (1 + 1e-3)
@@ -107,3 +116,47 @@ def test_refinement_meets_solve_bvps_criterion_and_the_elliptic_solution():
     assert elastica_load(theta0) == pytest.approx(load, rel=1e-7)
     reference = solve(problem, guess, tol=tol)  # solve_bvp's own loop
     assert direct.t.size == pytest.approx(reference.t.size, rel=0.2)
+
+
+@functools.lru_cache(maxsize=None)
+def _steep_elastica(load: float = 70.0):
+    """(problem, exact theta0, solve_bvp's solution at tol 1e-9: ~4000 nodes, within ~1e-12 of
+    the continuous elastica) at the load ``load``."""
+    theta0 = brentq(lambda theta: elastica_load(theta) - load, 1e-3, np.pi - 1e-3)
+    problem, guess = elastica_pinned(load, amplitude=0.9 * theta0)
+    reference = solve(problem, guess, tol=1e-9)
+    assert reference.converged, reference.failure
+    return problem, theta0, reference
+
+
+def _elastica_errors(order: int, nodes: int) -> tuple[float, float]:
+    """(|theta0 - exact|, max relative error of the continuous solution against the reference of
+    :func:`_steep_elastica`) of the buckled elastica on ``nodes`` uniform nodes, in the
+    collocation of ``order``."""
+    problem, theta0, reference = _steep_elastica()
+    t = np.linspace(-0.5, 0.5, nodes)
+    sixth = problem.with_collocation_order(order)
+    solution = solve(sixth, (t, reference(t), reference.p), tol=1.0, fixed_mesh=True, roundoff=True)
+    x = np.linspace(-0.5, 0.5, 2001)
+    exact = reference(x)
+    continuous = np.max(np.abs(solution(x) - exact) / (1 + np.abs(exact).max(axis=1)[:, None]))
+    return abs(abs(solution.y[problem.equations.layout.row("psi"), 0]) - theta0), continuous
+
+
+def test_sixth_order_collocation_converges_at_sixth_order():
+    """The buckled elastica at P = 70 (theta0 = 3.02) in the MIRK6 collocation: the end rotation
+    against the elliptic closed form, and the quintic continuous solution everywhere, gain 2^6
+    per halving of the mesh (2^5.5 asked), where solve_bvp's gains 2^4."""
+    errors = [_elastica_errors(6, nodes) for nodes in (41, 81, 161)]
+    for coarse, fine in zip(errors, errors[1:]):
+        assert coarse[0] / fine[0] > 2 ** 5.5 and coarse[1] / fine[1] > 2 ** 5.5
+    assert errors[-1][0] < 1e-11 and errors[-1][1] < 1e-9
+    fourth = [_elastica_errors(4, nodes) for nodes in (81, 161)]
+    assert 2 ** 3.5 < fourth[0][1] / fourth[1][1] < 2 ** 4.5
+    assert fourth[1][1] > 1e3 * errors[-1][1]
+
+
+def test_a_collocation_order_must_be_known():
+    problem, _ = elastica_pinned(1.0)
+    with pytest.raises(ProblemDefinitionError, match="collocation_order"):
+        problem.with_collocation_order(5)

@@ -1,5 +1,6 @@
 """Gaussian elimination with partial pivoting on the block structure of the collocation
-Jacobian (the linear algebra of :mod:`rodbvp.bvp.collocation`).
+Jacobian (the linear algebra of :mod:`rodbvp.bvp.collocation` on the schemes of
+:mod:`rodbvp.bvp.schemes`).
 
 solve_bvp's collocation equations on m nodes couple each interval's n residuals to the states
 at its two ends and to the k parameters; the n + k end conditions couple the states at both

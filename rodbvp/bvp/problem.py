@@ -6,6 +6,8 @@ ones solve_bvp solves for (nu by default), the rest are held.  A problem refuses
 build unless #states + #unknowns = #conditions.  A parameter named like one of the energy's
 continuable parameters (``chi2``, ``chi3``, ...: :attr:`RodEquations.energy_parameter_names`)
 sets that energy parameter, with exact Jacobian columns in ``fun_jac`` and ``bc_jac``.
+``collocation_order`` chooses the discretisation its solutions are computed and represented in
+(:mod:`rodbvp.bvp.schemes`): 4, solve_bvp's, or 6.
 """
 
 from __future__ import annotations
@@ -23,6 +25,10 @@ from rodbvp.equations.system import RodEquations
 
 #: The independent variable's interval.
 T_START, T_END = -0.5, 0.5
+#: The collocation orders a problem's solutions can have: solve_bvp's Lobatto IIIA (4, cubic
+#: continuous solution) and the sixth-order MIRK scheme (6, quintic continuous solution).
+COLLOCATION_ORDERS = (4, 6)
+DEFAULT_COLLOCATION_ORDER = 4
 
 
 class ProblemDefinitionError(ValueError):
@@ -73,8 +79,13 @@ class BoundaryValueProblem:
     trivial: Callable[[Mapping[str, float]], TrivialState] | None = field(default=None, compare=False)
     #: Where the problem is defined, per parameter (a continuation stops at the edge, saying why).
     domain: Mapping[str, ParameterDomain] = field(default_factory=dict)
+    #: The order of the collocation its solutions are solved in (one of COLLOCATION_ORDERS).
+    collocation_order: int = DEFAULT_COLLOCATION_ORDER
 
     def __post_init__(self) -> None:
+        if self.collocation_order not in COLLOCATION_ORDERS:
+            raise ProblemDefinitionError(f"{self.name}: collocation_order is {self.collocation_order!r}; "
+                                         f"choose one of {COLLOCATION_ORDERS}")
         # the parameter order, and the held values in it (the problem is frozen: the solver's
         # callbacks read them at every call)
         names = PARAMETER_NAMES + tuple(k for k in self.parameters if k not in PARAMETER_NAMES)
@@ -132,6 +143,10 @@ class BoundaryValueProblem:
     def with_unknowns(self, unknowns: Sequence[str], free_dimension: int = 0) -> BoundaryValueProblem:
         """The same problem with other unknowns, leaving ``free_dimension`` conditions to a wrapper."""
         return replace(self, unknowns=tuple(unknowns), free_dimension=free_dimension)
+
+    def with_collocation_order(self, order: int) -> BoundaryValueProblem:
+        """The same problem solved in the collocation of ``order`` (one of COLLOCATION_ORDERS)."""
+        return replace(self, collocation_order=order)
 
     def energy_values(self, full: np.ndarray) -> dict[str, float]:
         """The energy parameters this problem sets, by name, from the full parameter vector."""

@@ -18,6 +18,7 @@ from scipy.integrate import simpson, solve_bvp
 from rodbvp.bvp.collocation import interpolated, newton_on_mesh, refined_mesh
 from rodbvp.bvp.hermite import HermiteInterpolant
 from rodbvp.bvp.problem import T_END, T_START, BoundaryValueProblem
+from rodbvp.bvp.schemes import continuous_solution
 
 #: Default collocation tolerance handed to solve_bvp (its relative residual).
 DEFAULT_TOL = 1e-9
@@ -74,14 +75,16 @@ class Solution:
     closed_form: bool = False
 
     def __post_init__(self) -> None:
-        # cubic Hermite interpolant with the ODE's own slopes (solve_bvp's sol is the same)
+        # the collocation's continuous solution with the ODE's own slopes: the cubic Hermite
+        # interpolant (solve_bvp's sol is the same), or at collocation order 6 the quintic one
         dydt = self.problem.fun(self.t, self.y, self.p)
         if not (np.isfinite(dydt).all() and np.isfinite(self.y).all()):
             self.converged = False
             self.failure = (f"{self.problem.name}: the states left the domain of the equations "
                             "(non-finite values, e.g. |F| = 0 in the cylindrical formulation)")
-            dydt = np.nan_to_num(dydt)
-        self._interpolant = HermiteInterpolant(self.t, self.y, dydt)
+            self._interpolant = HermiteInterpolant(self.t, self.y, np.nan_to_num(dydt))
+        else:
+            self._interpolant = continuous_solution(self.problem, self.t, self.y, self.p, dydt)
         self._check_states: np.ndarray | None = None
         self._check_observables: dict[str, np.ndarray] | None = None
         self._loads: dict[str, float] | None = None
@@ -242,7 +245,9 @@ def solve(problem: BoundaryValueProblem, guess, tol: float = DEFAULT_TOL,
         solve_bvp would refine it (unless ``fixed_mesh``) until every interval's RMS residual
         is within tol; the result stands when Newton gets to round-off on every mesh and it
         passes the checks.  Otherwise solve_bvp solves (and refines), and its result is
-        brought to round-off on its final mesh.
+        brought to round-off on its final mesh.  A problem of ``collocation_order`` 6 is always
+        solved to round-off in its own equations (solve_bvp's result, of order 4, only leads
+        Newton there).
 
     Returns
     -------
@@ -273,11 +278,17 @@ def solve(problem: BoundaryValueProblem, guess, tol: float = DEFAULT_TOL,
         if direct is not None:
             return direct
     solution = _solve_bvp(problem, t, y, p, tol, max_nodes, verbose, fixed_mesh, roundoff)
-    if roundoff and not fixed_mesh and solution.converged:
+    sixth = problem.collocation_order != 4  # solve_bvp solved solve_bvp's own equations
+    if (roundoff and not fixed_mesh or sixth) and solution.converged:
         polished = _solve_on_mesh(problem, solution.t, solution.y, solution.p, tol)
         if polished is not None:
             polished.niter = solution.niter  # the step control reads the refinement's effort
             solution = polished
+        elif sixth:
+            solution.converged = False
+            solution.failure = (f"{problem.name}: not converged: solve_bvp's solution (order 4) does not lead Newton "
+                                f"to the order-{problem.collocation_order} collocation on its mesh of {solution.t.size} "
+                                "nodes. Try a better guess, a smaller continuation step or collocation_order 4.")
     if raise_on_failure and not solution.converged:
         raise ConvergenceError(solution.failure, solution)
     return solution

@@ -13,8 +13,9 @@ of its error**, and the tolerance of the next corrector is chosen from it:
   the asymptotic range multiplies their error by 2^4.  solve_bvp's meshes are graded and not
   always in that range: on the buckled elastica (exact: elliptic integrals) the estimate with
   2^4 - 1 came out up to 2.2 times below the distance of the points from the exact branch.  The
-  error of the point is therefore taken as the difference of the two over 2^ESTIMATE_ORDER - 1
-  with ESTIMATE_ORDER = RESIDUAL_ORDER, the safe side of that range.  What is compared is u =
+  error of the point is therefore taken as the difference of the two over 2^q - 1 with q =
+  RESIDUAL_ORDER, the safe side of that range (:func:`estimate_order`; at collocation order 6,
+  q = 5).  What is compared is u =
   (y(-L/2), p) and y(L/2): the loads at both ends (the internal force and moment, through the
   curvatures), the states at the second end (its position and rotation, which the branch tables
   report) and every unknown parameter, the continuation parameter among them, each relative to
@@ -23,7 +24,8 @@ of its error**, and the tolerance of the next corrector is chosen from it:
   buckled Greenhill rod came out 1.1e-8 from AUTO-07p's at an accuracy of 1e-8
   (benchmarks/bench_auto.py);
 * **the tolerance**: the residual is O(h^3) where the error is O(h^4), so the error goes as
-  tol^(4/3), and the next tolerance is tol (target / error)^(3/4) with the target a
+  tol^(4/3), and the next tolerance is tol (target / error)^(3/4) (at collocation order 6,
+  O(h^5) and O(h^6): the power 5/6) with the target a
   ACCURACY_SAFETY-th of ``accuracy``, moved by at most TOL_CHANGE per point and kept between
   TIGHTEST_TOL and ``tol`` (the first corrector's tolerance is the loosest).  A point whose
   estimate exceeds ``accuracy`` is corrected again at the tighter tolerance (ACCURACY_RETRIES
@@ -46,16 +48,23 @@ from __future__ import annotations
 import numpy as np
 
 from rodbvp.bvp.collocation import newton_on_mesh
+from rodbvp.bvp.schemes import RESIDUAL_ORDERS
 from rodbvp.bvp.solve import Solution, solve
 from rodbvp.continuation.arclength import ArclengthProblem, point_vector
 from rodbvp.continuation.points import BranchScales
 
-#: Order of solve_bvp's collocation at the mesh nodes (and of its unknown parameters).
+#: Order of solve_bvp's collocation at the mesh nodes (and of its unknown parameters); a
+#: problem of ``collocation_order`` 6 has its own (``BoundaryValueProblem.collocation_order``).
 COLLOCATION_ORDER = 4
-#: Order of the residual solve_bvp controls (its tolerance scales as h^3).
-RESIDUAL_ORDER = 3
-#: The order the error estimate assumes between a mesh and its halving (module docstring).
-ESTIMATE_ORDER = RESIDUAL_ORDER
+#: Order of the residual solve_bvp controls (its tolerance scales as h^3; at order 6, h^5:
+#: :data:`rodbvp.bvp.schemes.RESIDUAL_ORDERS`).
+RESIDUAL_ORDER = RESIDUAL_ORDERS[COLLOCATION_ORDER]
+
+
+def estimate_order(collocation_order: int) -> int:
+    """The order the error estimate assumes between a mesh and its halving (module docstring):
+    the residual's, one below the collocation's, on the safe side of the graded meshes."""
+    return RESIDUAL_ORDERS[collocation_order]
 #: The tolerance aims at accuracy / ACCURACY_SAFETY, so that the next point, a little
 #: further along, still meets ``accuracy``.
 ACCURACY_SAFETY = 4.0
@@ -77,7 +86,7 @@ def coarse_mesh(t: np.ndarray) -> np.ndarray:
 def error_estimate(problem: ArclengthProblem, solution: Solution, scales: BranchScales, tol: float) -> float:
     """The estimated relative error of ``solution`` (a corrector of ``problem`` at ``tol``) in
     (y(-L/2), p) and y(L/2): its difference from the corrector on the coarse mesh over
-    2^ESTIMATE_ORDER - 1 (inf when neither Newton nor solve_bvp converges on the coarse mesh)."""
+    2^q - 1, q = :func:`estimate_order` (inf when neither Newton nor solve_bvp converges on the coarse mesh)."""
     mesh = coarse_mesh(solution.t)
     # the coarse collocation solution itself, to round-off: whether that mesh is fine enough
     # for tol is not the question (a mesh too coarse gives a large estimate, as it should)
@@ -86,23 +95,25 @@ def error_estimate(problem: ArclengthProblem, solution: Solution, scales: Branch
     if coarse.singular or not coarse.at_roundoff:
         # the checked solve, whose fallback is solve_bvp's damped Newton (a failure there is no
         # estimate); rare: it retries this Newton first
-        coarse = solve(problem, guess, tol=tol * 2 ** RESIDUAL_ORDER, fixed_mesh=True, roundoff=True)
+        coarse = solve(problem, guess, tol=tol * 2 ** RESIDUAL_ORDERS[problem.collocation_order], fixed_mesh=True,
+                       roundoff=True)
         if not coarse.converged:
             return np.inf
     n = solution.y.shape[0]
     fine = np.concatenate([point_vector(solution.y, solution.p), solution.y[:, -1]])
     approximate = np.concatenate([point_vector(coarse.y, coarse.p), coarse.y[:, -1]])
     size = np.maximum(np.abs(fine), 1.0 / np.concatenate([scales.weights, scales.weights[:n]]))
-    return float(np.max(np.abs(fine - approximate) / size) / (2 ** ESTIMATE_ORDER - 1))
+    return float(np.max(np.abs(fine - approximate) / size) / (2 ** estimate_order(problem.collocation_order) - 1))
 
 
-def next_tolerance(tol: float, error: float, accuracy: float, loosest: float) -> float:
+def next_tolerance(tol: float, error: float, accuracy: float, loosest: float, collocation_order: int = 4) -> float:
     """The corrector tolerance after a point of estimated ``error`` corrected at ``tol``, in
-    [TIGHTEST_TOL, ``loosest``]."""
+    [TIGHTEST_TOL, ``loosest``] (the error goes as tol^(collocation order / residual order))."""
     target = accuracy / ACCURACY_SAFETY
     if not error >= 0.0:  # nan: no estimate
         error = np.inf
-    factor = TOL_CHANGE if error == 0.0 else (target / error) ** (RESIDUAL_ORDER / COLLOCATION_ORDER)
+    exponent = RESIDUAL_ORDERS[collocation_order] / collocation_order
+    factor = TOL_CHANGE if error == 0.0 else (target / error) ** exponent
     factor = float(np.clip(factor, 1.0 / TOL_CHANGE, TOL_CHANGE))
     return float(np.clip(tol * factor, TIGHTEST_TOL, max(loosest, TIGHTEST_TOL)))
 
@@ -116,7 +127,8 @@ def meet_accuracy(problem: ArclengthProblem, solution: Solution, tol: float, sca
     for _ in range(ACCURACY_RETRIES):
         if error <= accuracy or tol <= TIGHTEST_TOL:
             break
-        tighter = max(min(next_tolerance(tol, error, accuracy, tol), tol / ACCURACY_SAFETY), TIGHTEST_TOL)
+        tighter = max(min(next_tolerance(tol, error, accuracy, tol, problem.collocation_order), tol / ACCURACY_SAFETY),
+                      TIGHTEST_TOL)
         refined = solve(problem, solution, tol=tighter, max_nodes=max_nodes, roundoff=True)
         if not refined.converged:
             break

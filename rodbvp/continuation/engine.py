@@ -414,7 +414,9 @@ class Continuation:
         if not s.adapt_tol:
             return s.tol
         tol = point.tol if np.isfinite(point.tol) else s.tol
-        return next_tolerance(tol, point.error, s.accuracy, s.tol) if np.isfinite(point.error) else tol
+        if not np.isfinite(point.error):
+            return tol
+        return next_tolerance(tol, point.error, s.accuracy, s.tol, self.extended.collocation_order)
 
     def _accurate(self, new: Point, origin: Point, ds: float, scales: BranchScales, steps: int) -> Point:
         """``new`` (the corrector at ``ds`` along ``origin``'s tangent) with adapt_tol: with its

@@ -25,6 +25,7 @@ import numpy as np
 from scipy.optimize import root_scalar
 
 from rodbvp.bvp.problem import T_END, T_START, BoundaryValueProblem, TrivialState
+from rodbvp.bvp.schemes import RESIDUAL_ORDERS
 from rodbvp.bvp.solve import CHECK_POINTS, Solution, solution_from_states, solve
 from rodbvp.continuation.arclength import ArclengthProblem, point_vector
 from rodbvp.continuation.points import BranchScales, Point
@@ -32,9 +33,7 @@ from rodbvp.continuation.points import BranchScales, Point
 #: A corrector may grow the mesh by at most this factor before the step is rejected: one
 #: that needs many more nodes than its predictor has gone astray (the step was too long).
 MESH_GROWTH_LIMIT = 2
-#: Growth of the collocation residual when the mesh is halved (third order), and the
-#: fraction of the tolerance the coarsened residual may reach.
-COARSENING_GAIN = 8.0
+#: The fraction of the tolerance the coarsened residual may reach.
 COARSENING_SAFETY = 0.5
 
 
@@ -43,16 +42,17 @@ def coarsened_mesh(solution: Solution, tol: float, base_nodes: int) -> np.ndarra
 
     solve_bvp only ever adds nodes; after a hard stretch of branch the mesh would stay
     dense for the rest of it.  Merging two neighbouring intervals doubles the local
-    step, which multiplies their collocation residual by about 2^3; the node between
-    two intervals is dropped when both their residuals stay below COARSENING_SAFETY
-    x tol after that growth.  Every other node at most is dropped, so the mesh at most
+    step, which multiplies their collocation residual by about 2^3 (2^5 at collocation order
+    6: :data:`~rodbvp.bvp.schemes.RESIDUAL_ORDERS`); the node between two intervals is
+    dropped when both their residuals stay below COARSENING_SAFETY x tol after that growth.  Every other node at most is dropped, so the mesh at most
     halves per step, and never below ``base_nodes``.
     """
     t = solution.t
     residuals = solution.interval_residuals
     if residuals is None or t.size <= base_nodes:
         return t
-    room = residuals * COARSENING_GAIN < COARSENING_SAFETY * tol
+    gain = 2.0 ** RESIDUAL_ORDERS[solution.problem.collocation_order]
+    room = residuals * gain < COARSENING_SAFETY * tol
     keep = np.ones(t.size, dtype=bool)
     mergeable = np.flatnonzero(room[:-1] & room[1:]) + 1  # interior nodes between two roomy intervals
     # in each run of consecutive candidates drop every other node, from the run's first

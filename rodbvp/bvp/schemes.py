@@ -1,0 +1,457 @@
+"""The collocation schemes a problem's solutions are computed in, on a fixed mesh: their
+equations, the blocks of their Jacobians and their continuous solutions
+(``BoundaryValueProblem.collocation_order``; :mod:`rodbvp.bvp.collocation` solves them).
+
+**Order 4**, solve_bvp's: ``scipy.integrate.solve_bvp`` discretises y' = f(t, y, p) by the
+three-stage Lobatto IIIA collocation of Kierzenka & Shampine (ACM TOMS 27, 2001): on every mesh
+interval [t_i, t_i+1] of length h_i the cubic Hermite interpolant of the nodal values and slopes
+meets the equations at the midpoint,
+
+    y_i+1/2 = (y_i + y_i+1) / 2 - h_i (f_i+1 - f_i) / 8,
+    0 = y_i+1 - y_i - h_i (f_i + 4 f_i+1/2 + f_i+1) / 6,
+
+with the end conditions bc(y_0, y_m-1, p) = 0 closing the system; that cubic interpolant is its
+continuous solution.
+
+**Order 6**: the five-stage mono-implicit Runge-Kutta scheme of order 6 (MIRK6: J. R. Cash and
+A. Singhal, IMA J. Numer. Anal. 2 (1982) 211-227, the sixth-order scheme of Enright and Muir's
+MIRKDC), whose stages are explicit in the two nodal values of an interval,
+
+    Y_r = (1 - v_r) y_i + v_r y_i+1 + h_i sum_s<r X_rs f(Y_s)   at t_i + c_r h_i,
+    0 = y_i+1 - y_i - h_i sum_r b_r f(Y_r),
+
+c = (0, 1, 1/4, 3/4, 1/2), v = (0, 1, 5/32, 27/32, 1/2), b = (7, 7, 32, 32, 12) / 90 (Boole's
+rule).  Its continuous solution is the quintic Hermite interpolant of the nodal values, slopes f
+and second derivatives (df/dy) f (:class:`~rodbvp.bvp.hermite.HermiteInterpolant`), of order 6
+like the nodal values: on the buckled elastica at P = 70, 2.4e-10 at 161 nodes where solve_bvp's
+scheme errs by 6.8e-7 (``python benchmarks/bench_order.py``).  Symmetric states (affine in t,
+f constant along them) solve both schemes exactly on any mesh.
+
+Both Jacobians have the same structure, the bordered almost-block-diagonal matrix of the
+reference's p. 306: the interval blocks D0 = d res_i / d y_i, D1 = d res_i / d y_i+1,
+P = d res_i / d p and the end conditions' rows, assembled in compiled code
+(:func:`_jacobian_blocks`; MIRK6's through the chain rule of its stages,
+:func:`_mirk6_jacobian_blocks`) and factorised by the structured elimination of
+:mod:`rodbvp.bvp.block_elimination`.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from numba import njit
+from scipy.sparse import csc_matrix
+
+from rodbvp.bvp.block_elimination import BlockLU, block_lu
+from rodbvp.bvp.hermite import HermiteInterpolant
+from rodbvp.bvp.problem import BoundaryValueProblem
+
+#: Lobatto points of the RMS residual estimate: the midpoint +- h sqrt(3/7) / 2, with the
+#: weights 32/45 (midpoint) and 49/90 (each side) of the five-point Lobatto rule on [-1, 1],
+#: halved for the mean over the interval (solve_bvp's estimate, reproduced).
+LOBATTO_OFFSET = 0.5 * np.sqrt(3.0 / 7.0)
+LOBATTO_WEIGHTS = (32.0 / 45.0, 49.0 / 90.0)
+#: MIRK6 (module docstring): abscissae c, weights v of the second node in the stages, step
+#: weights b and the stage coefficients X (lower triangular; stages 0 and 1 are the nodes).
+MIRK6_C = np.array([0.0, 1.0, 0.25, 0.75, 0.5])
+MIRK6_V = np.array([0.0, 1.0, 5.0 / 32.0, 27.0 / 32.0, 0.5])
+MIRK6_B = np.array([7.0, 7.0, 32.0, 32.0, 12.0]) / 90.0
+MIRK6_X = np.array([[0.0, 0.0, 0.0, 0.0, 0.0], [0.0, 0.0, 0.0, 0.0, 0.0],
+                    [9.0 / 64.0, -3.0 / 64.0, 0.0, 0.0, 0.0], [3.0 / 64.0, -9.0 / 64.0, 0.0, 0.0, 0.0],
+                    [-5.0 / 24.0, 5.0 / 24.0, 2.0 / 3.0, -2.0 / 3.0, 0.0]])
+#: The interior stages' abscissae of each order's scheme (order 4: the midpoint).
+INTERIOR_ABSCISSAE = {4: np.array([0.5]), 6: MIRK6_C[2:]}
+
+
+def _stage_groups(X: np.ndarray) -> tuple[tuple[int, ...], ...]:
+    """MIRK6's interior stages in groups that need only the stages before the group: each group's
+    right-hand sides are evaluated in one call (stages 2 and 3 need the nodes alone)."""
+    groups: list[list[int]] = []
+    for r in range(2, X.shape[0]):
+        if groups and not np.any(X[r, groups[-1]]):
+            groups[-1].append(r)
+        else:
+            groups.append([r])
+    return tuple(tuple(group) for group in groups)
+
+
+MIRK6_STAGE_GROUPS = _stage_groups(MIRK6_X)
+#: The order of each scheme's continuous solution's residual y' - f: the cubic's is O(h^3), the
+#: quintic's O(h^5) (one below the interpolant's); solve_bvp's tolerance bounds that residual.
+RESIDUAL_ORDERS = {4: 3, 6: 5}
+
+
+@njit(cache=True, error_model="numpy")
+def _midpoint_states(y, f, h):
+    """y_i+1/2 = (y_i + y_i+1) / 2 - h_i (f_i+1 - f_i) / 8 (n, m - 1)."""
+    n, m = y.shape
+    out = np.empty((n, m - 1))
+    for r in range(n):
+        for i in range(m - 1):
+            out[r, i] = 0.5 * (y[r, i] + y[r, i + 1]) - 0.125 * h[i] * (f[r, i + 1] - f[r, i])
+    return out
+
+
+@njit(cache=True, error_model="numpy")
+def _residual(y, f, f_mid, h, bc):
+    """(the residual vector: the intervals' y_i+1 - y_i - h_i (f_i + 4 f_i+1/2 + f_i+1) / 6 node
+    by node, then the end conditions bc; those interval residuals as (n, m - 1))."""
+    n, m = y.shape
+    col_res = np.empty((n, m - 1))
+    for i in range(m - 1):
+        for r in range(n):
+            col_res[r, i] = y[r, i + 1] - y[r, i] - h[i] / 6.0 * (f[r, i] + f[r, i + 1] + 4.0 * f_mid[r, i])
+    return _stacked(col_res, bc), col_res
+
+
+@njit(cache=True)
+def _stacked(col_res, bc):
+    """The residual vector: the interval residuals (n, m - 1) node by node, then bc."""
+    n, intervals = col_res.shape
+    residual = np.empty(n * intervals + bc.size)
+    for i in range(intervals):
+        for r in range(n):
+            residual[i * n + r] = col_res[r, i]
+    for c in range(bc.size):
+        residual[n * intervals + c] = bc[c]
+    return residual
+
+
+@njit(cache=True)
+def _jacobian_blocks(h, df_dy, df_dy_mid, df_dp, df_dp_mid):
+    """The interval blocks of the collocation system's Jacobian: D0[i] = d res_i / d y_i,
+    D1[i] = d res_i / d y_i+1 and P[i] = d res_i / d p (Kierzenka & Shampine, p. 306, with
+    y_i+1/2 differentiated through its f_i, f_i+1 terms):
+    D0 = -I - h/6 (A_i + 2 M_i) - h^2/12 M_i A_i, D1 = I - h/6 (A_i+1 + 2 M_i)
+    + h^2/12 M_i A_i+1, P = -h/6 (B_i + B_i+1 + 4 (C_i + h/8 M_i (B_i - B_i+1))), with A, B
+    df/dy, df/dp at the nodes and M, C at the midpoints.
+    """
+    n, _, m = df_dy.shape
+    k = df_dp.shape[1]
+    D0 = np.empty((m - 1, n, n))
+    D1 = np.empty((m - 1, n, n))
+    P = np.empty((m - 1, n, k))
+    # the node and midpoint Jacobians of one interval, contiguous (the inputs are strided by m)
+    A0, A1, M = np.empty((n, n)), np.empty((n, n)), np.empty((n, n))
+    for i in range(m - 1):
+        hi = h[i]
+        for r in range(n):
+            for c in range(n):
+                A0[r, c] = df_dy[r, c, i]
+                A1[r, c] = df_dy[r, c, i + 1]
+                M[r, c] = df_dy_mid[r, c, i]
+        for r in range(n):
+            for c in range(n):
+                D0[i, r, c] = -hi / 6.0 * (A0[r, c] + 2.0 * M[r, c])
+                D1[i, r, c] = -hi / 6.0 * (A1[r, c] + 2.0 * M[r, c])
+            for s in range(n):  # + h^2/12 M A, over the nonzeros of M (the frame rows are sparse)
+                weight = hi * hi / 12.0 * M[r, s]
+                if weight != 0.0:
+                    for c in range(n):
+                        D0[i, r, c] -= weight * A0[s, c]
+                        D1[i, r, c] += weight * A1[s, c]
+            D0[i, r, r] -= 1.0
+            D1[i, r, r] += 1.0
+            for c in range(k):
+                coupled = 0.0
+                for s in range(n):
+                    coupled += M[r, s] * (df_dp[s, c, i] - df_dp[s, c, i + 1])
+                P[i, r, c] = -hi / 6.0 * (df_dp[r, c, i] + df_dp[r, c, i + 1]
+                                          + 4.0 * (df_dp_mid[r, c, i] + 0.125 * hi * coupled))
+    return D0, D1, P
+
+
+@njit(cache=True, error_model="numpy")
+def _mirk6_stage(y, f, f_stages, h, r, X, V):
+    """The states of MIRK6's stage ``r`` >= 2 on every interval (n, m - 1), from the nodal values
+    y, their f and the f of the interior stages before it (``f_stages[s - 2]``)."""
+    n, m = y.shape
+    out = np.empty((n, m - 1))
+    for row in range(n):
+        for i in range(m - 1):
+            value = (1.0 - V[r]) * y[row, i] + V[r] * y[row, i + 1]
+            total = X[r, 0] * f[row, i] + X[r, 1] * f[row, i + 1]
+            for s in range(2, r):
+                total += X[r, s] * f_stages[s - 2, row, i]
+            out[row, i] = value + h[i] * total
+    return out
+
+
+@njit(cache=True, error_model="numpy")
+def _mirk6_residual(y, f, f_stages, h, bc, B):
+    """:func:`_residual` of MIRK6: y_i+1 - y_i - h_i sum_r b_r f(Y_r) node by node, then bc."""
+    n, m = y.shape
+    col_res = np.empty((n, m - 1))
+    for i in range(m - 1):
+        for r in range(n):
+            total = B[0] * f[r, i] + B[1] * f[r, i + 1]
+            for s in range(2, B.size):
+                total += B[s] * f_stages[s - 2, r, i]
+            col_res[r, i] = y[r, i + 1] - y[r, i] - h[i] * total
+    return _stacked(col_res, bc), col_res
+
+
+@njit(cache=True)
+def _mirk6_jacobian_blocks(h, df_dy, df_dy_stages, df_dp, df_dp_stages, X, V, B):
+    """D0, D1, P of MIRK6 (:func:`_jacobian_blocks`'s layout), through the stages: with A_r, B_r
+    df/dy, df/dp at stage r (the nodes for r = 0, 1), dY_r/dy_i = (1 - v_r) I + h sum_s X_rs A_s
+    dY_s/dy_i (and alike for y_i+1, with v_r; for p, h sum_s X_rs (A_s dY_s/dp + B_s)), and
+    D0 = -I - h sum_r b_r A_r dY_r/dy_i, D1 = I - h sum_r b_r A_r dY_r/dy_i+1,
+    P = -h sum_r b_r (A_r dY_r/dp + B_r)."""
+    n, _, m = df_dy.shape
+    k = df_dp.shape[1]
+    stages = B.size
+    D0 = np.empty((m - 1, n, n))
+    D1 = np.empty((m - 1, n, n))
+    P = np.empty((m - 1, n, k))
+    A = np.empty((stages, n, n))
+    Bs = np.empty((stages, n, k))
+    # the stages' derivatives in (y_i, y_i+1, p): columns 0..n-1, n..2n-1, 2n..2n+k-1
+    dY = np.zeros((stages, n, 2 * n + k))
+    AdY = np.empty((stages, n, 2 * n + k))
+    for i in range(m - 1):
+        hi = h[i]
+        for r in range(n):
+            for c in range(n):
+                A[0, r, c] = df_dy[r, c, i]
+                A[1, r, c] = df_dy[r, c, i + 1]
+                for s in range(2, stages):
+                    A[s, r, c] = df_dy_stages[s - 2, r, c, i]
+            for c in range(k):
+                Bs[0, r, c] = df_dp[r, c, i]
+                Bs[1, r, c] = df_dp[r, c, i + 1]
+                for s in range(2, stages):
+                    Bs[s, r, c] = df_dp_stages[s - 2, r, c, i]
+        dY[:] = 0.0
+        for r in range(n):
+            dY[0, r, r] = 1.0
+            dY[1, r, n + r] = 1.0
+        for st in range(stages):
+            if st >= 2:
+                for r in range(n):
+                    dY[st, r, r] = 1.0 - V[st]
+                    dY[st, r, n + r] = V[st]
+                    for s in range(st):
+                        weight = hi * X[st, s]
+                        if weight != 0.0:
+                            for c in range(2 * n + k):
+                                dY[st, r, c] += weight * AdY[s, r, c]
+                            for c in range(k):
+                                dY[st, r, 2 * n + c] += weight * Bs[s, r, c]
+            # A_st dY_st, over the nonzeros of A (the frame rows are sparse)
+            for r in range(n):
+                for c in range(2 * n + k):
+                    AdY[st, r, c] = 0.0
+                for q in range(n):
+                    a = A[st, r, q]
+                    if a != 0.0:
+                        for c in range(2 * n + k):
+                            AdY[st, r, c] += a * dY[st, q, c]
+        for r in range(n):
+            for c in range(n):
+                total0, total1 = 0.0, 0.0
+                for st in range(stages):
+                    total0 += B[st] * AdY[st, r, c]
+                    total1 += B[st] * AdY[st, r, n + c]
+                D0[i, r, c] = -hi * total0
+                D1[i, r, c] = -hi * total1
+            D0[i, r, r] -= 1.0
+            D1[i, r, r] += 1.0
+            for c in range(k):
+                total = 0.0
+                for st in range(stages):
+                    total += B[st] * (AdY[st, r, 2 * n + c] + Bs[st, r, c])
+                P[i, r, c] = -hi * total
+    return D0, D1, P
+
+
+@njit(cache=True)
+def _csc(D0, D1, P, Ba, Bb, Bp):
+    """(data, indices, indptr) of the Jacobian with these blocks in compressed columns.
+
+    Unknowns are ordered node by node (y_0, ..., y_m-1) and then p; rows are the m - 1
+    interval residuals and then the n + k end conditions (:mod:`rodbvp.bvp.block_elimination`).
+    """
+    intervals, n, k = P.shape
+    m = intervals + 1
+    rows_bc = n + k
+    bc_row0 = (m - 1) * n
+    nnz = 2 * (m - 1) * n * n + 2 * rows_bc * n + ((m - 1) * n + rows_bc) * k
+    data = np.empty(nnz)
+    indices = np.empty(nnz, dtype=np.int32)
+    indptr = np.empty(m * n + k + 1, dtype=np.int32)
+    pos = 0
+    col = 0
+    for j in range(m):
+        for c in range(n):
+            indptr[col] = pos
+            if j >= 1:  # residual of interval j - 1 (y_j is its right end)
+                for r in range(n):
+                    indices[pos] = (j - 1) * n + r
+                    data[pos] = D1[j - 1, r, c]
+                    pos += 1
+            if j <= m - 2:  # residual of interval j (y_j is its left end)
+                for r in range(n):
+                    indices[pos] = j * n + r
+                    data[pos] = D0[j, r, c]
+                    pos += 1
+            if j == 0 or j == m - 1:
+                for r in range(rows_bc):
+                    indices[pos] = bc_row0 + r
+                    data[pos] = Ba[r, c] if j == 0 else Bb[r, c]
+                    pos += 1
+            col += 1
+    for c in range(k):
+        indptr[col] = pos
+        for i in range(m - 1):
+            for r in range(n):
+                indices[pos] = i * n + r
+                data[pos] = P[i, r, c]
+                pos += 1
+        for r in range(rows_bc):
+            indices[pos] = bc_row0 + r
+            data[pos] = Bp[r, c]
+            pos += 1
+        col += 1
+    indptr[col] = pos
+    return data, indices, indptr
+
+
+@dataclass
+class CollocationJacobian:
+    """The Jacobian of the collocation system by its blocks (the interval blocks D0, D1, P and
+    the end conditions' Ba, Bb, Bp; :mod:`rodbvp.bvp.block_elimination`)."""
+
+    D0: np.ndarray
+    D1: np.ndarray
+    P: np.ndarray
+    Ba: np.ndarray
+    Bb: np.ndarray
+    Bp: np.ndarray
+
+    @property
+    def blocks(self) -> tuple[np.ndarray, ...]:
+        return self.D0, self.D1, self.P, self.Ba, self.Bb, self.Bp
+
+    def factorized(self) -> BlockLU:
+        """Its LU factors (:func:`rodbvp.bvp.block_elimination.block_lu`)."""
+        return block_lu(*self.blocks)
+
+    def tocsc(self) -> csc_matrix:
+        """The whole matrix, sparse."""
+        intervals, n, k = self.P.shape
+        size = (intervals + 1) * n + k
+        return csc_matrix(_csc(*self.blocks), shape=(size, size))
+
+
+@dataclass
+class CollocationState:
+    """The collocation equations evaluated at (y, p): residual vector (intervals node by node,
+    then the end conditions), the right-hand sides at the nodes, the interior stages' states
+    and right-hand sides (stage, n, m - 1; order 4: the midpoint alone) and the interval
+    residuals (n, m - 1)."""
+
+    residual: np.ndarray
+    f: np.ndarray
+    y_stages: np.ndarray
+    f_stages: np.ndarray
+    col_res: np.ndarray
+
+
+def curvatures(problem: BoundaryValueProblem, t: np.ndarray, y: np.ndarray, p: np.ndarray,
+               slopes: np.ndarray) -> np.ndarray:
+    """y'' = (df/dy) f at the nodes (n, m): the second derivatives of the quintic interpolant."""
+    df_dy, _ = problem.fun_jac(t, y, p)
+    return np.einsum("rcm,cm->rm", df_dy, slopes)
+
+
+def continuous_solution(problem: BoundaryValueProblem, t: np.ndarray, y: np.ndarray, p: np.ndarray,
+                        slopes: np.ndarray | None = None) -> HermiteInterpolant:
+    """The continuous solution of the collocation of ``problem``'s order through the nodal
+    values y (slopes f(y) unless given): the cubic Hermite interpolant (order 4, solve_bvp's
+    ``sol``) or the quintic one with the second derivatives (df/dy) f (order 6)."""
+    slopes = problem.fun(t, y, p) if slopes is None else slopes
+    if problem.collocation_order == 4:
+        return HermiteInterpolant(t, y, slopes)
+    return HermiteInterpolant(t, y, slopes, curvatures(problem, t, y, p, slopes))
+
+
+class CollocationSystem:
+    """The collocation equations of ``problem`` (of its ``collocation_order``: solve_bvp's, or
+    MIRK6) on the fixed mesh ``t``."""
+
+    def __init__(self, problem: BoundaryValueProblem, t: np.ndarray) -> None:
+        self.problem = problem
+        self.order = problem.collocation_order
+        self.t = np.asarray(t, dtype=float)
+        self.h = np.diff(self.t)
+        self.t_mid = self.t[:-1] + 0.5 * self.h
+        self.t_stages = [self.t[:-1] + c * self.h for c in INTERIOR_ABSCISSAE[self.order]]
+
+    def evaluate(self, y: np.ndarray, p: np.ndarray) -> CollocationState:
+        fun, h = self.problem.fun, self.h
+        y = np.ascontiguousarray(y)
+        f = fun(self.t, y, p)
+        bc = np.asarray(self.problem.bc(y[:, 0], y[:, -1], p), dtype=float)
+        n, m = y.shape
+        y_stages = np.empty((len(self.t_stages), n, m - 1))
+        # zeros: a stage reads the stages not yet evaluated, with a coefficient 0
+        f_stages = np.zeros_like(y_stages)
+        if self.order == 4:
+            y_stages[0] = _midpoint_states(y, f, h)
+            f_stages[0] = fun(self.t_mid, y_stages[0], p)
+            residual, col_res = _residual(y, f, f_stages[0], h, bc)
+        else:
+            for group in MIRK6_STAGE_GROUPS:
+                inner = [r - 2 for r in group]
+                for stage in inner:
+                    y_stages[stage] = _mirk6_stage(y, f, f_stages, h, stage + 2, MIRK6_X, MIRK6_V)
+                values = fun(np.concatenate([self.t_stages[i] for i in inner]),
+                             np.concatenate([y_stages[i] for i in inner], axis=1), p)
+                f_stages[inner] = values.reshape(n, len(inner), m - 1).transpose(1, 0, 2)
+            residual, col_res = _mirk6_residual(y, f, f_stages, h, bc, MIRK6_B)
+        return CollocationState(residual, f, y_stages, f_stages, col_res)
+
+    def jacobian(self, y: np.ndarray, p: np.ndarray, state: CollocationState) -> CollocationJacobian:
+        n, m = y.shape
+        stages = state.y_stages.shape[0]
+        df_dy, df_dp = self.problem.fun_jac(self.t, y, p)
+        # the interior stages in one call: intervals of stage 0, then of stage 1, ...
+        inner_y, inner_p = self.problem.fun_jac(np.concatenate(self.t_stages),
+                                                np.concatenate(list(state.y_stages), axis=1), p)
+        dbc_dya, dbc_dyb, dbc_dp = self.problem.bc_jac(y[:, 0], y[:, -1], p)
+        if p.size == 0:
+            df_dp, inner_p = np.zeros((n, 0, m)), np.zeros((n, 0, stages * (m - 1)))
+            dbc_dp = np.zeros((n, 0))
+        contiguous = np.ascontiguousarray
+        if self.order == 4:
+            blocks = _jacobian_blocks(self.h, contiguous(df_dy), contiguous(inner_y), contiguous(df_dp),
+                                      contiguous(inner_p))
+        else:
+            per_stage_y = contiguous(inner_y.reshape(n, n, stages, m - 1).transpose(2, 0, 1, 3))
+            per_stage_p = contiguous(inner_p.reshape(n, inner_p.shape[1], stages, m - 1).transpose(2, 0, 1, 3))
+            blocks = _mirk6_jacobian_blocks(self.h, contiguous(df_dy), per_stage_y, contiguous(df_dp), per_stage_p,
+                                            MIRK6_X, MIRK6_V, MIRK6_B)
+        return CollocationJacobian(*blocks, contiguous(dbc_dya), contiguous(dbc_dyb), contiguous(dbc_dp))
+
+    def rms_residuals(self, y: np.ndarray, p: np.ndarray, state: CollocationState) -> np.ndarray:
+        """solve_bvp's RMS relative residual of the continuous solution on each interval
+        (five-point Lobatto quadrature of |y' - f|^2 / (1 + |f|)^2, zero at the nodes; order 4:
+        the midpoint residual is 1.5 col_res / h, as solve_bvp takes it)."""
+        spline = continuous_solution(self.problem, self.t, y, p, state.f)
+        offset = LOBATTO_OFFSET * self.h
+        if self.order == 4:
+            middle = 1.5 * state.col_res / self.h / (1.0 + np.abs(state.f_stages[0]))
+        else:
+            ys, slopes = spline.with_derivatives(self.t_mid)
+            fs = self.problem.fun(self.t_mid, ys, p)
+            middle = (slopes - fs) / (1.0 + np.abs(fs))
+        total = LOBATTO_WEIGHTS[0] * np.sum(middle ** 2, axis=0)
+        for side in (offset, -offset):
+            ts = self.t_mid + side
+            ys, slopes = spline.with_derivatives(ts)
+            fs = self.problem.fun(ts, ys, p)
+            r = (slopes - fs) / (1.0 + np.abs(fs))
+            total += LOBATTO_WEIGHTS[1] * np.sum(r ** 2, axis=0)
+        return np.sqrt(0.5 * total)
