@@ -2,6 +2,7 @@
 the file, section, key and value named with what is allowed, and no traceback."""
 
 import math
+import tomllib
 
 import pytest
 
@@ -88,6 +89,17 @@ def test_problem_keys_and_kinds(capsys, tmp_path):
              "[problem] end_distance = 1.5", "(0, length = 1)")
     _refused(capsys, tmp_path, '[problem]\nkind = "helix_force_axis"\nalpha = 0.0\ns3 = 1.0\n'
                                '[continuation]\nparameter = "s3"\n', "[problem] alpha = 0.0", "greenhill")
+    _refused(capsys, tmp_path, GOOD.replace("nodes = 41", "nodes = 41\ncollocation_order = 5"),
+             "[problem] collocation_order = 5", "expected one of 4, 6")
+
+
+@pytest.mark.parametrize("order", [None, 4, 6])
+def test_the_collocation_order_is_the_problems(order):
+    """``collocation_order`` in [problem] is the order of the run's problem (default 4), which
+    every solution of the run is solved and represented in."""
+    text = GOOD if order is None else GOOD.replace("nodes = 41", f"nodes = 41\ncollocation_order = {order}")
+    prepared = prepare(check_config(tomllib.loads(text)))
+    assert prepared.problem.collocation_order == (order or 4)
 
 
 def test_unknown_sections_and_keys_and_several_at_once(capsys, tmp_path):

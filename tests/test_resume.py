@@ -279,6 +279,17 @@ def test_a_resumed_switched_branch_is_not_held_to_the_trivial_branch(tmp_path):
     _resumes_as_uninterrupted(config, whole, tmp_path / "cut", 2, 5)
 
 
+@pytest.mark.parametrize("branch, point", [(1, 9), (2, 5)])
+def test_a_sixth_order_run_resumes_as_uninterrupted(tmp_path, branch, point):
+    """At collocation order 6 the stored solutions are rebuilt in the order of the run's
+    problem (their quintic continuous solutions), in branch 1 and in a switched branch."""
+    config = tmp_path / "order6.toml"
+    config.write_text(CONFIG.replace("nodes = 101\n", "nodes = 101\ncollocation_order = 6\n"))
+    whole = tmp_path / "whole"
+    run_config(config, out=whole, progress=False)
+    _resumes_as_uninterrupted(config, whole, tmp_path / "cut", branch, point)
+
+
 def test_a_resumed_branch_measures_its_amplitude_from_its_first_point(tmp_path):
     """A problem without a trivial solution (the clamped strip) measures the amplitude from the
     branch's first point, which was set after the branch's data were written: a resumed branch

@@ -12,10 +12,13 @@ from __future__ import annotations
 import inspect
 import math
 from collections.abc import Callable, Mapping
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 from rodbvp.runs.schema import NODES, NUMBER, POSITIVE, Boolean, Choice, Key, Number
 
+#: The key every kind has: the discretisation its solutions are computed in (its choices come
+#: with the compiled modules, :func:`_order_key`).
+ORDER_KEY_NAME = "collocation_order"
 #: Tilt of a helix: 0 the straight line, pi/2 the circle.
 TILT = Number(lower=0.0, upper=math.pi / 2, words="a number in [0, pi/2] (0: the line, pi/2: the circle)")
 
@@ -41,8 +44,12 @@ class ProblemKind:
         return next((k for k in self.keys if k.name == name), None)
 
     def build(self, values: Mapping) -> tuple:
-        """(problem, guess) from checked values (keys left at their default are not passed)."""
-        return self.build_from({k: v for k, v in values.items() if v is not None})
+        """(problem, guess) from checked values (keys left at their default are not passed), the
+        problem in the collocation of the ``collocation_order`` key (every kind has it)."""
+        chosen = {k: v for k, v in values.items() if v is not None}
+        order = chosen.pop(ORDER_KEY_NAME, None)
+        problem, guess = self.build_from(chosen)
+        return (problem, guess) if order is None else (problem.with_collocation_order(order), guess)
 
 
 def _defaults(function: Callable) -> dict:
@@ -103,6 +110,15 @@ def _force_axis_relations(values: dict) -> list[tuple[str, str]]:
         return [("alpha", "a tilt > 0: the straight line carries no force, and the force axis of these "
                           "problems is undefined (continue the line as kind = \"greenhill\")")]
     return []
+
+
+def _order_key() -> Key:
+    from rodbvp.bvp.problem import COLLOCATION_ORDERS, DEFAULT_COLLOCATION_ORDER
+
+    return Key(ORDER_KEY_NAME, Choice(COLLOCATION_ORDERS),
+               "the collocation: 4, solve_bvp's (cubic continuous solution), or 6 (MIRK6, quintic: far fewer "
+               "nodes on deformed rods at the same accuracy, `python benchmarks/bench_order.py`)",
+               DEFAULT_COLLOCATION_ORDER)
 
 
 def _kinds() -> dict[str, ProblemKind]:
@@ -207,7 +223,8 @@ def _kinds() -> dict[str, ProblemKind]:
             "family I (both roots), which these ends reproduce; they have further critical twists.",
             _helix_builder(hp.pinned_helix)),
     ]
-    return {kind.name: kind for kind in kinds}
+    order = _order_key()
+    return {kind.name: replace(kind, keys=kind.keys + (order,)) for kind in kinds}
 
 
 class _Registry(Mapping):
