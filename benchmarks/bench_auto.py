@@ -45,6 +45,9 @@ see.  So both codes run the same slightly anisotropic rod, chi2 = 1 + EPS: rodbv
 ``greenhill(..., twist_free=False, energy=anisotropic_kirchhoff(chi2=1 + EPS))``, in the
 material-frame layout.
 
+``--order 6`` runs rodbvp's problems in its sixth-order collocation (MIRK6 with a quintic
+continuous solution, :mod:`rodbvp.bvp.collocation`) instead of solve_bvp's order 4.
+
 ``--trivial`` holds rodbvp's straight branches to the problems' closed-form trivial branches
 (``stay_on_trivial``), as a user who knows them would; AUTO has no such option.  The elastica's
 straight rod is then its own corrector; Greenhill's twisted rod, in the material frame, turns
@@ -52,7 +55,7 @@ along the rod, its closed form's interpolant is not exact between the nodes, and
 first small twists (ODE residual 3e-11 at twist 0.5, 4e-8 at 3) Newton corrects it as without
 the option.
 
-    AUTO_DIR=/path/to/auto-07p python benchmarks/bench_auto.py [--repeat 3] [--tol 1e-8] [--trivial]
+    AUTO_DIR=/path/to/auto-07p python benchmarks/bench_auto.py [--repeat 3] [--tol 1e-8] [--trivial] [--order 6]
 """
 
 from __future__ import annotations
@@ -81,6 +84,7 @@ from scipy.optimize import brentq  # noqa: E402
 from scipy.special import ellipe, ellipk  # noqa: E402
 
 # rodbvp entry points: the only ones this benchmark uses (keep them in this block)
+from rodbvp.bvp.problem import COLLOCATION_ORDERS  # noqa: E402
 from rodbvp.continuation.engine import Continuation, ContinuationSettings  # noqa: E402
 from rodbvp.energy.models import anisotropic_kirchhoff  # noqa: E402
 from rodbvp.problems.straight_rod import elastica_load, elastica_pinned, greenhill  # noqa: E402
@@ -326,10 +330,11 @@ def accuracy_settings(fixed_tol: float | None) -> dict:
 
 
 def run_rodbvp_greenhill(runs: dict[str, Run], accuracy: dict, max_steps: int = 2000, start_twist: float = 0.0,
-                         trivial: bool = False):
+                         trivial: bool = False, order: int = 4):
     start = time.perf_counter()
     problem, guess = greenhill("clamped", start_twist, chi3=CHI3, nodes=101, twist_free=False,
                                energy=anisotropic_kirchhoff(chi2=1 + EPS, chi3=CHI3))
+    problem = problem.with_collocation_order(order)
     # no step straddles both split BPs: ds_max = 0.5 moves the twist by about 0.05 near them
     # in rodbvp's scaled arclength (AUTO's DSMAX = 0.1 by about 0.07); the lower bound is
     # below the start (a start on a bound would be an end point)
@@ -339,9 +344,11 @@ def run_rodbvp_greenhill(runs: dict[str, Run], accuracy: dict, max_steps: int = 
     _run_rodbvp(runs, start, Continuation(problem, "twist", straight), guess, buckled, "end_Z")
 
 
-def run_rodbvp_elastica(runs: dict[str, Run], accuracy: dict, max_steps: int = 2000, trivial: bool = False):
+def run_rodbvp_elastica(runs: dict[str, Run], accuracy: dict, max_steps: int = 2000, trivial: bool = False,
+                        order: int = 4):
     start = time.perf_counter()
     problem, guess = elastica_pinned(0.0, nodes=101)
+    problem = problem.with_collocation_order(order)
     straight = ContinuationSettings(ds=1.0, ds_max=5.0, max_steps=max_steps, bounds=(-1.0, 100.0),
                                     stay_on_trivial=trivial, **accuracy)
     buckled = ContinuationSettings(ds=1.0, ds_max=3.0, max_steps=max_steps, bounds=(0.0, ELASTICA_END), **accuracy)
@@ -362,10 +369,10 @@ def _run_rodbvp(runs: dict[str, Run] | None, start: float, engine: Continuation,
     _rodbvp_branch(runs["buckled"], buckled, time.perf_counter() - middle, observable)
 
 
-def warm_up(accuracy: dict, start_twist: float, trivial: bool = False) -> None:
+def warm_up(accuracy: dict, start_twist: float, trivial: bool = False, order: int = 4) -> None:
     """Load rodbvp's compiled kernels (numba's cache) before timing."""
-    run_rodbvp_greenhill(None, accuracy, max_steps=3, start_twist=start_twist, trivial=trivial)
-    run_rodbvp_elastica(None, accuracy, max_steps=3, trivial=trivial)
+    run_rodbvp_greenhill(None, accuracy, max_steps=3, start_twist=start_twist, trivial=trivial, order=order)
+    run_rodbvp_elastica(None, accuracy, max_steps=3, trivial=trivial, order=order)
 
 
 # -- comparisons --------------------------------------------------------------------
@@ -440,6 +447,9 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--trivial", action="store_true",
                         help="hold rodbvp's straight branches to the problem's trivial branch (stay_on_trivial: "
                              "the correctors are the closed-form straight rods; AUTO knows no such thing)")
+    parser.add_argument("--order", type=int, choices=COLLOCATION_ORDERS, default=4,
+                        help="rodbvp's collocation order: 4, solve_bvp's (the default), or 6 (MIRK6, quintic "
+                             "continuous solution; AUTO's NCOL 4 is of order 8 at its mesh points)")
     args = parser.parse_args(argv)
     # solve_bvp's note when a tolerance is clipped to its floor: noise in this table
     warnings.filterwarnings("ignore", message="`tol` is too low")
@@ -462,13 +472,13 @@ def main(argv: list[str] | None = None) -> int:
     # warm-up (compiles AUTO's executables, loads rodbvp's kernels), then the timed repeats
     for name in names:
         run_auto(auto, name, {"straight": Run(), "buckled": Run()})
-    warm_up(accuracy, args.greenhill_start, args.trivial)
+    warm_up(accuracy, args.greenhill_start, args.trivial, args.order)
     for _ in range(args.repeat):
         for name in names:
             run_auto(auto, name, auto_runs[name])
         run_rodbvp_greenhill(rodbvp_runs["greenhill"], accuracy, start_twist=args.greenhill_start,
-                             trivial=args.trivial)
-        run_rodbvp_elastica(rodbvp_runs["elastica"], accuracy, trivial=args.trivial)
+                             trivial=args.trivial, order=args.order)
+        run_rodbvp_elastica(rodbvp_runs["elastica"], accuracy, trivial=args.trivial, order=args.order)
 
     exact_aniso = anisotropic_greenhill_bps(EPS)
     exact_elastica = [np.pi ** 2 * n * n for n in (1, 2, 3)]
@@ -488,6 +498,9 @@ def main(argv: list[str] | None = None) -> int:
           "(rodbvp: greenhill(energy=anisotropic_kirchhoff(...)), material-frame layout)")
     if args.greenhill_start != 0.0:
         print(f"rodbvp's straight Greenhill branch starts at twist {args.greenhill_start:g} (AUTO's at 0)")
+    print(f"rodbvp's collocation: order {args.order} "
+          + ("(solve_bvp's Lobatto IIIA, cubic continuous solution)" if args.order == 4
+             else "(MIRK6, quintic continuous solution)"))
     if args.trivial:
         print("rodbvp's straight branches are held to the trivial branch (stay_on_trivial): their correctors are "
               "the closed-form straight rods")
