@@ -34,6 +34,7 @@ import numpy as np
 from numba import njit
 
 from rodbvp.bvp.block_elimination import BlockLU, SingularJacobianError
+from rodbvp.bvp.hermite import HermiteInterpolant
 from rodbvp.bvp.problem import BoundaryValueProblem
 from rodbvp.bvp.schemes import CollocationJacobian, CollocationState, CollocationSystem, continuous_solution
 
@@ -71,10 +72,15 @@ class MeshNewtonResult:
     at_roundoff: bool
 
     @cached_property
+    def continuous(self) -> HermiteInterpolant:
+        """The continuous solution through the last iterate (:func:`continuous_solution`)."""
+        return continuous_solution(self.system.problem, self.system.t, self.y, self.p, self.state.f)
+
+    @cached_property
     def rms_residuals(self) -> np.ndarray:
         """solve_bvp's RMS relative residual on each interval (:meth:`CollocationSystem.rms_residuals`;
         computed when first asked for)."""
-        return self.system.rms_residuals(self.y, self.p, self.state)
+        return self.system.rms_residuals(self.y, self.p, self.state, self.continuous)
 
 
 def _relative_size(step: np.ndarray, y: np.ndarray, p: np.ndarray) -> float:
@@ -201,7 +207,7 @@ def refined_mesh(t: np.ndarray, rms_residuals: np.ndarray, tol: float) -> np.nda
     return np.sort(np.concatenate([t, *added]))
 
 
-def interpolated(t: np.ndarray, result: MeshNewtonResult, mesh: np.ndarray) -> np.ndarray:
-    """The states of ``result`` (on the mesh t) on another mesh, by its continuous solution
+def interpolated(result: MeshNewtonResult, mesh: np.ndarray) -> np.ndarray:
+    """The states of ``result`` on another mesh, by its continuous solution
     (:func:`continuous_solution`: the collocation solution itself)."""
-    return continuous_solution(result.system.problem, t, result.y, result.p, result.state.f)(mesh)
+    return result.continuous(mesh)

@@ -435,23 +435,25 @@ class CollocationSystem:
                                             MIRK6_X, MIRK6_V, MIRK6_B)
         return CollocationJacobian(*blocks, contiguous(dbc_dya), contiguous(dbc_dyb), contiguous(dbc_dp))
 
-    def rms_residuals(self, y: np.ndarray, p: np.ndarray, state: CollocationState) -> np.ndarray:
-        """solve_bvp's RMS relative residual of the continuous solution on each interval
-        (five-point Lobatto quadrature of |y' - f|^2 / (1 + |f|)^2, zero at the nodes; order 4:
-        the midpoint residual is 1.5 col_res / h, as solve_bvp takes it)."""
-        spline = continuous_solution(self.problem, self.t, y, p, state.f)
+    def rms_residuals(self, y: np.ndarray, p: np.ndarray, state: CollocationState,
+                      spline: HermiteInterpolant | None = None) -> np.ndarray:
+        """solve_bvp's RMS relative residual of the continuous solution (``spline``, when built)
+        on each interval (five-point Lobatto quadrature of |y' - f|^2 / (1 + |f|)^2, zero at the
+        nodes; order 4: the midpoint residual is 1.5 col_res / h, as solve_bvp takes it)."""
+        spline = continuous_solution(self.problem, self.t, y, p, state.f) if spline is None else spline
         offset = LOBATTO_OFFSET * self.h
+        # the quadrature's inner points in one evaluation: +offset, -offset (and at order 6 the
+        # midpoint, where the order-4 residual is known from the collocation equations)
+        inner = [self.t_mid + offset, self.t_mid - offset] + ([self.t_mid] if self.order != 4 else [])
+        ts = np.concatenate(inner)
+        ys, slopes = spline.with_derivatives(ts)
+        fs = self.problem.fun(ts, ys, p)
+        r = ((slopes - fs) / (1.0 + np.abs(fs))).reshape(y.shape[0], len(inner), -1)
         if self.order == 4:
             middle = 1.5 * state.col_res / self.h / (1.0 + np.abs(state.f_stages[0]))
         else:
-            ys, slopes = spline.with_derivatives(self.t_mid)
-            fs = self.problem.fun(self.t_mid, ys, p)
-            middle = (slopes - fs) / (1.0 + np.abs(fs))
+            middle = r[:, 2]
         total = LOBATTO_WEIGHTS[0] * np.sum(middle ** 2, axis=0)
-        for side in (offset, -offset):
-            ts = self.t_mid + side
-            ys, slopes = spline.with_derivatives(ts)
-            fs = self.problem.fun(ts, ys, p)
-            r = (slopes - fs) / (1.0 + np.abs(fs))
-            total += LOBATTO_WEIGHTS[1] * np.sum(r ** 2, axis=0)
+        for side in range(2):
+            total += LOBATTO_WEIGHTS[1] * np.sum(r[:, side] ** 2, axis=0)
         return np.sqrt(0.5 * total)

@@ -73,21 +73,25 @@ class Solution:
     interval_residuals: np.ndarray | None = None
     #: states given in closed form (the problem's trivial solution), exact on their mesh
     closed_form: bool = False
+    #: the continuous solution through (t, y, p), where the solver built it (else built here)
+    continuous: HermiteInterpolant | None = field(default=None, repr=False, compare=False)
 
     def __post_init__(self) -> None:
+        self._check_states: np.ndarray | None = None
+        self._check_observables: dict[str, np.ndarray] | None = None
+        self._loads: dict[str, float] | None = None
         # the collocation's continuous solution with the ODE's own slopes: the cubic Hermite
         # interpolant (solve_bvp's sol is the same), or at collocation order 6 the quintic one
-        dydt = self.problem.fun(self.t, self.y, self.p)
+        dydt = self.problem.fun(self.t, self.y, self.p) if self.continuous is None else self.continuous.slopes
         if not (np.isfinite(dydt).all() and np.isfinite(self.y).all()):
             self.converged = False
             self.failure = (f"{self.problem.name}: the states left the domain of the equations "
                             "(non-finite values, e.g. |F| = 0 in the cylindrical formulation)")
             self._interpolant = HermiteInterpolant(self.t, self.y, np.nan_to_num(dydt))
+        elif self.continuous is not None:
+            self._interpolant = self.continuous
         else:
             self._interpolant = continuous_solution(self.problem, self.t, self.y, self.p, dydt)
-        self._check_states: np.ndarray | None = None
-        self._check_observables: dict[str, np.ndarray] | None = None
-        self._loads: dict[str, float] | None = None
 
     # -- evaluation ------------------------------------------------------------
     def __call__(self, t: np.ndarray) -> np.ndarray:
@@ -343,10 +347,11 @@ def _solve_on_mesh(problem: BoundaryValueProblem, t: np.ndarray, y: np.ndarray, 
         mesh = refined_mesh(t, result.rms_residuals, residual_tol)
         if mesh.size > max_nodes:
             return None
-        t, y, p = mesh, interpolated(t, result, mesh), result.p
+        t, y, p = mesh, interpolated(result, mesh), result.p
     message = (f"Newton to round-off in {rounds} round(s) of solve_bvp's refinement, {result.iterations} "
                f"iterations and {result.factorizations} factorisations in the last")
-    solution = Solution(problem, t, result.y, result.p, 0, message, rounds, interval_residuals=result.rms_residuals)
+    solution = Solution(problem, t, result.y, result.p, 0, message, rounds, interval_residuals=result.rms_residuals,
+                        continuous=result.continuous)
     solution.diagnostics = check(solution, tol)
     return None if _verdict(solution.diagnostics, tol) or not solution.converged else solution
 
