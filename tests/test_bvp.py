@@ -64,6 +64,25 @@ def test_pinned_elastica_matches_elliptic_solution(end_rotation):
     assert elastica_load(theta0) == pytest.approx(load, rel=1e-8)
 
 
+@pytest.mark.parametrize("order", [4, 6])
+def test_a_problem_without_unknowns_is_solved(order):
+    """The pinned elastica with the tension held at its value on the elliptic solution (no
+    unknown parameter, the load condition dropped) goes through solve_bvp's path, whose
+    callbacks then take no p, and comes out at the elliptic end rotation."""
+    end_rotation = 1.5
+    buckled, guess = elastica_pinned(elastica_load(end_rotation), amplitude=1.35)
+    reference = solve(buckled, guess, tol=1e-10)
+    conditions = (C.value("kappa2", "start", 0.0) + C.value("kappa2", "end", 0.0) + C.value("x", "start", 0.0)
+                  + C.value("z", "start", 0.0) + C.value("x", "end", 0.0))
+    held = BoundaryValueProblem(buckled.equations, conditions, {"nu": float(reference.p[0]), "L": 1.0}, unknowns=(),
+                                name="elastica at its tension", collocation_order=order)
+    t = np.linspace(-0.5, 0.5, 5)
+    solution = solve(held, (t, reference(t), np.zeros(0)), tol=1e-8)
+    assert solution.converged, solution.failure
+    assert solution.p.size == 0
+    assert abs(solution.y[held.equations.layout.row("psi"), 0]) == pytest.approx(end_rotation, rel=1e-7)
+
+
 def test_wrong_condition_count_is_refused():
     equations = RodEquations(isotropic_kirchhoff(), StateLayout(cylindrical=True))
     with pytest.raises(ProblemDefinitionError, match=r"7 states \+ 1 unknown.*need 8.*7 are given"):

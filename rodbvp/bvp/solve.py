@@ -303,9 +303,10 @@ def _solve_bvp(problem: BoundaryValueProblem, t: np.ndarray, y: np.ndarray, p: n
     """solve_bvp from (t, y, p), checked (on a fixed mesh asked for round-off: Newton to
     SOLVE_BVP_ROUNDOFF_TOL, the fallback where :func:`newton_on_mesh` does not get there)."""
     newton = SOLVE_BVP_ROUNDOFF_TOL if roundoff and fixed_mesh else tol
-    result = solve_bvp(problem.fun, problem.bc, t, y, p if p.size else None, tol=newton,
-                       max_nodes=t.size if fixed_mesh else max_nodes, fun_jac=problem.fun_jac,
-                       bc_jac=problem.bc_jac, verbose=verbose, bc_tol=newton)
+    fun, bc, fun_jac, bc_jac = _callbacks(problem, p.size)
+    result = solve_bvp(fun, bc, t, y, p if p.size else None, tol=newton,
+                       max_nodes=t.size if fixed_mesh else max_nodes, fun_jac=fun_jac,
+                       bc_jac=bc_jac, verbose=verbose, bc_tol=newton)
     p_out = result.p if result.p is not None else np.zeros(0)
     solution = Solution(problem, result.x, result.y, p_out, result.status, result.message, result.niter,
                         interval_residuals=result.rms_residuals)
@@ -326,6 +327,17 @@ def _solve_bvp(problem: BoundaryValueProblem, t: np.ndarray, y: np.ndarray, p: n
         solution.failure = (f"{problem.name}: not converged: {failure}. Try a better guess (a nearby "
                             "solution), a smaller continuation step, a looser tol or more nodes.")
     return solution
+
+
+def _callbacks(problem: BoundaryValueProblem, unknowns: int):
+    """solve_bvp's fun, bc, fun_jac and bc_jac for ``problem``: its own, or, for a problem
+    without unknown parameters, without p (solve_bvp then calls them so, and takes no
+    p-Jacobians)."""
+    if unknowns:
+        return problem.fun, problem.bc, problem.fun_jac, problem.bc_jac
+    none = np.zeros(0)
+    return (lambda x, y: problem.fun(x, y, none), lambda ya, yb: problem.bc(ya, yb, none),
+            lambda x, y: problem.fun_jac(x, y, none)[0], lambda ya, yb: problem.bc_jac(ya, yb, none)[:2])
 
 
 def _solve_on_mesh(problem: BoundaryValueProblem, t: np.ndarray, y: np.ndarray, p: np.ndarray,
