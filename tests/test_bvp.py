@@ -83,6 +83,17 @@ def test_a_problem_without_unknowns_is_solved(order):
     assert abs(solution.y[held.equations.layout.row("psi"), 0]) == pytest.approx(end_rotation, rel=1e-7)
 
 
+def test_a_continuous_solution_of_other_states_is_refused():
+    problem, guess = elastica_pinned(elastica_load(1.5), amplitude=1.35)
+    solution = solve(problem, guess, tol=1e-6)
+    other = Solution(problem, solution.t[::2], solution.y[:, ::2], solution.p)
+    with pytest.raises(ValueError, match="not one of these states"):
+        Solution(problem, solution.t, solution.y, solution.p, continuous=other._interpolant)
+    with pytest.raises(ValueError, match="collocation order 6"):
+        Solution(problem.with_collocation_order(6), solution.t, solution.y, solution.p,
+                 continuous=solution._interpolant)
+
+
 def test_wrong_condition_count_is_refused():
     equations = RodEquations(isotropic_kirchhoff(), StateLayout(cylindrical=True))
     with pytest.raises(ProblemDefinitionError, match=r"7 states \+ 1 unknown.*need 8.*7 are given"):

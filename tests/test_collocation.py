@@ -160,3 +160,24 @@ def test_a_collocation_order_must_be_known():
     problem, _ = elastica_pinned(1.0)
     with pytest.raises(ProblemDefinitionError, match="collocation_order"):
         problem.with_collocation_order(5)
+
+
+@pytest.mark.parametrize("nodes", [41, 81])
+def test_the_sixth_order_rms_residual_is_the_mean_square_it_stands_for(nodes):
+    """The RMS residual that refines and coarsens order-6 meshes estimates the mean of
+    |y' - f|^2 / (1 + |f|)^2 of the quintic continuous solution over each interval, measured by
+    a 60-point Gauss-Legendre rule, within a factor two at the steep buckled elastica (0.59 and
+    0.50 at 41 and 81 nodes; the five-point rule of order 4 gives 0.40 and 0.29)."""
+    problem, theta0, reference = _steep_elastica()
+    sixth = problem.with_collocation_order(6)
+    t = np.linspace(-0.5, 0.5, nodes)
+    result = newton_on_mesh(sixth, t, reference(t), reference.p)
+    x, w = np.polynomial.legendre.leggauss(60)
+    mid, half = 0.5 * (t[1:] + t[:-1]), 0.5 * np.diff(t)
+    points = (mid[None, :] + half[None, :] * x[:, None]).ravel()
+    values, slopes = result.continuous.with_derivatives(points)
+    f = sixth.fun(points, values, result.p)
+    squares = (((slopes - f) / (1 + np.abs(f))) ** 2).sum(axis=0).reshape(x.size, -1)
+    dense = np.sqrt(0.5 * (w[:, None] * squares).sum(axis=0))
+    ratio = result.rms_residuals / dense
+    assert 0.45 < ratio.min() and ratio.max() < 1.05

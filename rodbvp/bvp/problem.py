@@ -27,8 +27,9 @@ from rodbvp.equations.system import RodEquations
 T_START, T_END = -0.5, 0.5
 #: The collocation orders a problem's solutions can have: solve_bvp's Lobatto IIIA (4, cubic
 #: continuous solution) and the sixth-order MIRK scheme (6, quintic continuous solution).
-COLLOCATION_ORDERS = (4, 6)
-DEFAULT_COLLOCATION_ORDER = 4
+SOLVE_BVP_ORDER = 4
+COLLOCATION_ORDERS = (SOLVE_BVP_ORDER, 6)
+DEFAULT_COLLOCATION_ORDER = SOLVE_BVP_ORDER
 
 
 class ProblemDefinitionError(ValueError):

@@ -45,13 +45,31 @@ from scipy.sparse import csc_matrix
 
 from rodbvp.bvp.block_elimination import BlockLU, block_lu
 from rodbvp.bvp.hermite import HermiteInterpolant
-from rodbvp.bvp.problem import BoundaryValueProblem
+from rodbvp.bvp.problem import SOLVE_BVP_ORDER, BoundaryValueProblem
 
 #: Lobatto points of the RMS residual estimate: the midpoint +- h sqrt(3/7) / 2, with the
 #: weights 32/45 (midpoint) and 49/90 (each side) of the five-point Lobatto rule on [-1, 1],
 #: halved for the mean over the interval (solve_bvp's estimate, reproduced).
 LOBATTO_OFFSET = 0.5 * np.sqrt(3.0 / 7.0)
 LOBATTO_WEIGHTS = (32.0 / 45.0, 49.0 / 90.0)
+
+
+def _lobatto_interior(points: int) -> tuple[np.ndarray, np.ndarray]:
+    """The interior nodes (on [-1, 1]: the roots of P'_(points-1)) and weights 2 / (N (N - 1)
+    P_(N-1)(x)^2), N = ``points``, of the Gauss-Lobatto rule; the ends, where a collocation
+    residual vanishes, are left out."""
+    legendre = np.polynomial.legendre.Legendre.basis(points - 1)
+    nodes = np.sort(legendre.deriv().roots().real)
+    return nodes, 2.0 / (points * (points - 1) * legendre(nodes) ** 2)
+
+
+#: The seven-point Lobatto rule of the order-6 RMS residual (exact to degree 11; the quintic's
+#: residual is of higher degree than the cubic's).  Against a 60-point Gauss rule on the buckled
+#: elastica at P = 70 its RMS residual is at least 0.59, 0.50 and 0.81 of the mean at 41, 81 and
+#: 161 uniform nodes, where the five-point rule of order 4 gives 0.40, 0.29 and 0.82 (more points
+#: gain little: 13 give 0.53, 0.73, 0.80); solve_bvp's own estimate of its cubic is as loose on
+#: coarse meshes (0.39 at 21 nodes).
+SEXTIC_RULE = _lobatto_interior(7)
 #: MIRK6 (module docstring): abscissae c, weights v of the second node in the stages, step
 #: weights b and the stage coefficients X (lower triangular; stages 0 and 1 are the nodes).
 MIRK6_C = np.array([0.0, 1.0, 0.25, 0.75, 0.5])
@@ -361,7 +379,8 @@ class CollocationState:
 
 def curvatures(problem: BoundaryValueProblem, t: np.ndarray, y: np.ndarray, p: np.ndarray,
                slopes: np.ndarray) -> np.ndarray:
-    """y'' = (df/dy) f at the nodes (n, m): the second derivatives of the quintic interpolant."""
+    """y'' = (df/dy) f at the nodes (n, m): the second derivatives of the quintic interpolant
+    (the rod's equations are autonomous: f depends on s only through y)."""
     df_dy, _ = problem.fun_jac(t, y, p)
     return np.einsum("rcm,cm->rm", df_dy, slopes)
 
@@ -372,7 +391,7 @@ def continuous_solution(problem: BoundaryValueProblem, t: np.ndarray, y: np.ndar
     values y (slopes f(y) unless given): the cubic Hermite interpolant (order 4, solve_bvp's
     ``sol``) or the quintic one with the second derivatives (df/dy) f (order 6)."""
     slopes = problem.fun(t, y, p) if slopes is None else slopes
-    if problem.collocation_order == 4:
+    if problem.collocation_order == SOLVE_BVP_ORDER:
         return HermiteInterpolant(t, y, slopes)
     return HermiteInterpolant(t, y, slopes, curvatures(problem, t, y, p, slopes))
 
@@ -398,7 +417,7 @@ class CollocationSystem:
         y_stages = np.empty((len(self.t_stages), n, m - 1))
         # zeros: a stage reads the stages not yet evaluated, with a coefficient 0
         f_stages = np.zeros_like(y_stages)
-        if self.order == 4:
+        if self.order == SOLVE_BVP_ORDER:
             y_stages[0] = _midpoint_states(y, f, h)
             f_stages[0] = fun(self.t_mid, y_stages[0], p)
             residual, col_res = _residual(y, f, f_stages[0], h, bc)
@@ -425,7 +444,7 @@ class CollocationSystem:
             df_dp, inner_p = np.zeros((n, 0, m)), np.zeros((n, 0, stages * (m - 1)))
             dbc_dp = np.zeros((n, 0))
         contiguous = np.ascontiguousarray
-        if self.order == 4:
+        if self.order == SOLVE_BVP_ORDER:
             blocks = _jacobian_blocks(self.h, contiguous(df_dy), contiguous(inner_y), contiguous(df_dp),
                                       contiguous(inner_p))
         else:
@@ -438,22 +457,23 @@ class CollocationSystem:
     def rms_residuals(self, y: np.ndarray, p: np.ndarray, state: CollocationState,
                       spline: HermiteInterpolant | None = None) -> np.ndarray:
         """solve_bvp's RMS relative residual of the continuous solution (``spline``, when built)
-        on each interval (five-point Lobatto quadrature of |y' - f|^2 / (1 + |f|)^2, zero at the
-        nodes; order 4: the midpoint residual is 1.5 col_res / h, as solve_bvp takes it)."""
+        on each interval: the mean of |y' - f|^2 / (1 + |f|)^2 by Lobatto quadrature, zero at the
+        nodes -- order 4 solve_bvp's five-point rule, with the midpoint residual 1.5 col_res / h
+        from the collocation equations; order 6 the seven-point rule (SEXTIC_RULE)."""
         spline = continuous_solution(self.problem, self.t, y, p, state.f) if spline is None else spline
-        offset = LOBATTO_OFFSET * self.h
-        # the quadrature's inner points in one evaluation: +offset, -offset (and at order 6 the
-        # midpoint, where the order-4 residual is known from the collocation equations)
-        inner = [self.t_mid + offset, self.t_mid - offset] + ([self.t_mid] if self.order != 4 else [])
-        ts = np.concatenate(inner)
+        if self.order == SOLVE_BVP_ORDER:
+            offsets, weights = np.array([LOBATTO_OFFSET, -LOBATTO_OFFSET]), (LOBATTO_WEIGHTS[1],) * 2
+        else:
+            offsets, weights = 0.5 * SEXTIC_RULE[0], SEXTIC_RULE[1]
+        # the quadrature's inner points in one evaluation
+        ts = np.concatenate([self.t_mid + offset * self.h for offset in offsets])
         ys, slopes = spline.with_derivatives(ts)
         fs = self.problem.fun(ts, ys, p)
-        r = ((slopes - fs) / (1.0 + np.abs(fs))).reshape(y.shape[0], len(inner), -1)
-        if self.order == 4:
+        r = ((slopes - fs) / (1.0 + np.abs(fs))).reshape(y.shape[0], len(offsets), -1)
+        total = np.zeros(self.h.size)
+        if self.order == SOLVE_BVP_ORDER:
             middle = 1.5 * state.col_res / self.h / (1.0 + np.abs(state.f_stages[0]))
-        else:
-            middle = r[:, 2]
-        total = LOBATTO_WEIGHTS[0] * np.sum(middle ** 2, axis=0)
-        for side in range(2):
-            total += LOBATTO_WEIGHTS[1] * np.sum(r[:, side] ** 2, axis=0)
+            total = LOBATTO_WEIGHTS[0] * np.sum(middle ** 2, axis=0)
+        for point, weight in enumerate(weights):
+            total += weight * np.sum(r[:, point] ** 2, axis=0)
         return np.sqrt(0.5 * total)

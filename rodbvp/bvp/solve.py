@@ -17,7 +17,7 @@ from scipy.integrate import simpson, solve_bvp
 
 from rodbvp.bvp.collocation import interpolated, newton_on_mesh, refined_mesh
 from rodbvp.bvp.hermite import HermiteInterpolant
-from rodbvp.bvp.problem import T_END, T_START, BoundaryValueProblem
+from rodbvp.bvp.problem import SOLVE_BVP_ORDER, T_END, T_START, BoundaryValueProblem
 from rodbvp.bvp.schemes import continuous_solution
 
 #: Default collocation tolerance handed to solve_bvp (its relative residual).
@@ -82,7 +82,15 @@ class Solution:
         self._loads: dict[str, float] | None = None
         # the collocation's continuous solution with the ODE's own slopes: the cubic Hermite
         # interpolant (solve_bvp's sol is the same), or at collocation order 6 the quintic one
-        dydt = self.problem.fun(self.t, self.y, self.p) if self.continuous is None else self.continuous.slopes
+        if self.continuous is None:
+            dydt = self.problem.fun(self.t, self.y, self.p)
+        else:
+            quintic = self.continuous.curvatures is not None
+            if self.continuous.y.shape != np.shape(self.y) or quintic != (self.problem.collocation_order != SOLVE_BVP_ORDER):
+                raise ValueError(f"{self.problem.name}: the continuous solution given (states {self.continuous.y.shape}, "
+                                 f"{'quintic' if quintic else 'cubic'}) is not one of these states "
+                                 f"{np.shape(self.y)} at collocation order {self.problem.collocation_order}")
+            dydt = self.continuous.slopes
         if not (np.isfinite(dydt).all() and np.isfinite(self.y).all()):
             self.converged = False
             self.failure = (f"{self.problem.name}: the states left the domain of the equations "
@@ -250,8 +258,9 @@ def solve(problem: BoundaryValueProblem, guess, tol: float = DEFAULT_TOL,
         is within tol; the result stands when Newton gets to round-off on every mesh and it
         passes the checks.  Otherwise solve_bvp solves (and refines), and its result is
         brought to round-off on its final mesh.  A problem of ``collocation_order`` 6 is always
-        solved to round-off in its own equations (solve_bvp's result, of order 4, only leads
-        Newton there).
+        solved so, in its own equations: by Newton from the guess, refined in its own residual,
+        and where that fails from solve_bvp's result (of order 4), which is then judged only by
+        what Newton makes of it on its mesh.
 
     Returns
     -------
@@ -277,22 +286,26 @@ def solve(problem: BoundaryValueProblem, guess, tol: float = DEFAULT_TOL,
     p = np.asarray(p, dtype=float)
     if y.shape != (problem.equations.layout.n, t.size):
         raise ValueError(f"guess has shape {y.shape}, the problem needs ({problem.equations.layout.n}, {t.size})")
-    if roundoff:
+    own = problem.collocation_order != SOLVE_BVP_ORDER  # equations solve_bvp does not solve
+    if roundoff or own:
         direct = _solve_on_mesh(problem, t, y, p, tol, None if fixed_mesh else tol, max_nodes)
         if direct is not None:
             return direct
     solution = _solve_bvp(problem, t, y, p, tol, max_nodes, verbose, fixed_mesh, roundoff)
-    sixth = problem.collocation_order != 4  # solve_bvp solved solve_bvp's own equations
-    if (roundoff and not fixed_mesh or sixth) and solution.converged:
+    # solve_bvp's solution of its own equations starts Newton on the problem's; at order 6 it
+    # is judged in those, whatever the order-4 checks said
+    usable = np.isfinite(solution.y).all() and np.isfinite(solution.p).all()
+    if (roundoff and not fixed_mesh and solution.converged) or (own and usable):
         polished = _solve_on_mesh(problem, solution.t, solution.y, solution.p, tol)
         if polished is not None:
             polished.niter = solution.niter  # the step control reads the refinement's effort
             solution = polished
-        elif sixth:
+        elif own:
             solution.converged = False
-            solution.failure = (f"{problem.name}: not converged: solve_bvp's solution (order 4) does not lead Newton "
-                                f"to the order-{problem.collocation_order} collocation on its mesh of {solution.t.size} "
-                                "nodes. Try a better guess, a smaller continuation step or collocation_order 4.")
+            solution.failure = (f"{problem.name}: not converged: solve_bvp's solution (order {SOLVE_BVP_ORDER}) does "
+                                f"not lead Newton to the order-{problem.collocation_order} collocation on its mesh "
+                                f"of {solution.t.size} nodes ({solution.failure or 'it passed its checks'}). Try a "
+                                f"better guess, a smaller continuation step or collocation_order {SOLVE_BVP_ORDER}.")
     if raise_on_failure and not solution.converged:
         raise ConvergenceError(solution.failure, solution)
     return solution

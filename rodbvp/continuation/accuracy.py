@@ -8,14 +8,14 @@ of its error**, and the tolerance of the next corrector is chosen from it:
 
 * **the estimate** (Richardson): the same corrector -- the same arclength condition -- is
   solved again on the point's mesh with every other node removed, with Newton to round-off.
-  solve_bvp's collocation (Lobatto IIIA, three stages) is of order COLLOCATION_ORDER = 4 at the
-  mesh nodes, and the parameters are global unknowns of the same system, so halving a mesh in
+  solve_bvp's collocation (Lobatto IIIA, three stages) is of order 4 at the mesh nodes (a
+  problem's ``collocation_order``, 6 for MIRK6), and the parameters are global unknowns of the same system, so halving a mesh in
   the asymptotic range multiplies their error by 2^4.  solve_bvp's meshes are graded and not
   always in that range: on the buckled elastica (exact: elliptic integrals) the estimate with
   2^4 - 1 came out up to 2.2 times below the distance of the points from the exact branch.  The
-  error of the point is therefore taken as the difference of the two over 2^q - 1 with q =
-  RESIDUAL_ORDER, the safe side of that range (:func:`estimate_order`; at collocation order 6,
-  q = 5).  What is compared is u =
+  error of the point is therefore taken as the difference of the two over 2^q - 1 with q = 3,
+  the residual's order, the safe side of that range (:func:`estimate_order`; at collocation order
+  6, q = 5).  What is compared is u =
   (y(-L/2), p) and y(L/2): the loads at both ends (the internal force and moment, through the
   curvatures), the states at the second end (its position and rotation, which the branch tables
   report) and every unknown parameter, the continuation parameter among them, each relative to
@@ -48,30 +48,28 @@ from __future__ import annotations
 import numpy as np
 
 from rodbvp.bvp.collocation import newton_on_mesh
+from rodbvp.bvp.problem import DEFAULT_COLLOCATION_ORDER
 from rodbvp.bvp.schemes import RESIDUAL_ORDERS
 from rodbvp.bvp.solve import Solution, solve
 from rodbvp.continuation.arclength import ArclengthProblem, point_vector
 from rodbvp.continuation.points import BranchScales
 
-#: Order of solve_bvp's collocation at the mesh nodes (and of its unknown parameters); a
-#: problem of ``collocation_order`` 6 has its own (``BoundaryValueProblem.collocation_order``).
-COLLOCATION_ORDER = 4
-#: Order of the residual solve_bvp controls (its tolerance scales as h^3; at order 6, h^5:
-#: :data:`rodbvp.bvp.schemes.RESIDUAL_ORDERS`).
-RESIDUAL_ORDER = RESIDUAL_ORDERS[COLLOCATION_ORDER]
-
 
 def estimate_order(collocation_order: int) -> int:
     """The order the error estimate assumes between a mesh and its halving (module docstring):
-    the residual's, one below the collocation's, on the safe side of the graded meshes."""
+    the residual's (:data:`rodbvp.bvp.schemes.RESIDUAL_ORDERS`: 3 for solve_bvp's collocation of
+    order 4, 5 at order 6), one below the collocation's, on the safe side of graded meshes."""
     return RESIDUAL_ORDERS[collocation_order]
+
+
 #: The tolerance aims at accuracy / ACCURACY_SAFETY, so that the next point, a little
 #: further along, still meets ``accuracy``.
 ACCURACY_SAFETY = 4.0
 #: The factor by which the tolerance may change from one point to the next.
 TOL_CHANGE = 10.0
 #: The tightest tolerance the policy chooses: solve_bvp's meshes grow as tol^(-1/3), so 1e-10
-#: already takes ~20x the nodes of 1e-6 (the loosest is the settings' tol).
+#: already takes ~20x the nodes of 1e-6 (at order 6 as tol^(-1/5): ~6x); the loosest is the
+#: settings' tol.
 TIGHTEST_TOL = 1e-10
 #: Corrections of one point at tighter tolerances before it is kept above ``accuracy``.
 ACCURACY_RETRIES = 3
@@ -106,7 +104,8 @@ def error_estimate(problem: ArclengthProblem, solution: Solution, scales: Branch
     return float(np.max(np.abs(fine - approximate) / size) / (2 ** estimate_order(problem.collocation_order) - 1))
 
 
-def next_tolerance(tol: float, error: float, accuracy: float, loosest: float, collocation_order: int = 4) -> float:
+def next_tolerance(tol: float, error: float, accuracy: float, loosest: float,
+                   collocation_order: int = DEFAULT_COLLOCATION_ORDER) -> float:
     """The corrector tolerance after a point of estimated ``error`` corrected at ``tol``, in
     [TIGHTEST_TOL, ``loosest``] (the error goes as tol^(collocation order / residual order))."""
     target = accuracy / ACCURACY_SAFETY

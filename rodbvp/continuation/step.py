@@ -44,8 +44,9 @@ def coarsened_mesh(solution: Solution, tol: float, base_nodes: int) -> np.ndarra
     dense for the rest of it.  Merging two neighbouring intervals doubles the local
     step, which multiplies their collocation residual by about 2^3 (2^5 at collocation order
     6: :data:`~rodbvp.bvp.schemes.RESIDUAL_ORDERS`); the node between two intervals is
-    dropped when both their residuals stay below COARSENING_SAFETY x tol after that growth.  Every other node at most is dropped, so the mesh at most
-    halves per step, and never below ``base_nodes``.
+    dropped when both their residuals stay below COARSENING_SAFETY x tol after that growth.
+    Every other node at most is dropped, so the mesh at most halves per step, and never below
+    ``base_nodes``.
     """
     t = solution.t
     residuals = solution.interval_residuals
