@@ -69,7 +69,7 @@ def _lobatto_interior(points: int) -> tuple[np.ndarray, np.ndarray]:
 #: 161 uniform nodes, where the five-point rule of order 4 gives 0.40, 0.29 and 0.82 (more points
 #: gain little: 13 give 0.53, 0.73, 0.80); solve_bvp's own estimate of its cubic is as loose on
 #: coarse meshes (0.39 at 21 nodes).
-SEXTIC_RULE = _lobatto_interior(7)
+SIXTH_ORDER_RULE = _lobatto_interior(7)
 #: MIRK6 (module docstring): abscissae c, weights v of the second node in the stages, step
 #: weights b and the stage coefficients X (lower triangular; stages 0 and 1 are the nodes).
 MIRK6_C = np.array([0.0, 1.0, 0.25, 0.75, 0.5])
@@ -409,6 +409,8 @@ class CollocationSystem:
         self.t_stages = [self.t[:-1] + c * self.h for c in INTERIOR_ABSCISSAE[self.order]]
 
     def evaluate(self, y: np.ndarray, p: np.ndarray) -> CollocationState:
+        """The equations at (y, p): at order 6 MIRK6's interior stages 2, 3, 4 (``y_stages[r - 2]``),
+        those that need only the nodes evaluated together (MIRK6_STAGE_GROUPS)."""
         fun, h = self.problem.fun, self.h
         y = np.ascontiguousarray(y)
         f = fun(self.t, y, p)
@@ -433,6 +435,7 @@ class CollocationSystem:
         return CollocationState(residual, f, y_stages, f_stages, col_res)
 
     def jacobian(self, y: np.ndarray, p: np.ndarray, state: CollocationState) -> CollocationJacobian:
+        """The Jacobian's blocks at (y, p), from the states of ``state`` (its evaluation there)."""
         n, m = y.shape
         stages = state.y_stages.shape[0]
         df_dy, df_dp = self.problem.fun_jac(self.t, y, p)
@@ -459,12 +462,12 @@ class CollocationSystem:
         """solve_bvp's RMS relative residual of the continuous solution (``spline``, when built)
         on each interval: the mean of |y' - f|^2 / (1 + |f|)^2 by Lobatto quadrature, zero at the
         nodes -- order 4 solve_bvp's five-point rule, with the midpoint residual 1.5 col_res / h
-        from the collocation equations; order 6 the seven-point rule (SEXTIC_RULE)."""
+        from the collocation equations; order 6 the seven-point rule (SIXTH_ORDER_RULE)."""
         spline = continuous_solution(self.problem, self.t, y, p, state.f) if spline is None else spline
         if self.order == SOLVE_BVP_ORDER:
             offsets, weights = np.array([LOBATTO_OFFSET, -LOBATTO_OFFSET]), (LOBATTO_WEIGHTS[1],) * 2
         else:
-            offsets, weights = 0.5 * SEXTIC_RULE[0], SEXTIC_RULE[1]
+            offsets, weights = 0.5 * SIXTH_ORDER_RULE[0], SIXTH_ORDER_RULE[1]
         # the quadrature's inner points in one evaluation
         ts = np.concatenate([self.t_mid + offset * self.h for offset in offsets])
         ys, slopes = spline.with_derivatives(ts)

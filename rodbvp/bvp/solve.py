@@ -86,10 +86,12 @@ class Solution:
             dydt = self.problem.fun(self.t, self.y, self.p)
         else:
             quintic = self.continuous.curvatures is not None
-            if self.continuous.y.shape != np.shape(self.y) or quintic != (self.problem.collocation_order != SOLVE_BVP_ORDER):
-                raise ValueError(f"{self.problem.name}: the continuous solution given (states {self.continuous.y.shape}, "
-                                 f"{'quintic' if quintic else 'cubic'}) is not one of these states "
-                                 f"{np.shape(self.y)} at collocation order {self.problem.collocation_order}")
+            sixth = self.problem.collocation_order != SOLVE_BVP_ORDER
+            if self.continuous.y.shape != np.shape(self.y) or quintic != sixth:
+                raise ValueError(f"{self.problem.name}: the continuous solution given (states "
+                                 f"{self.continuous.y.shape}, {'quintic' if quintic else 'cubic'}) is not one of "
+                                 f"these states {np.shape(self.y)} at collocation order "
+                                 f"{self.problem.collocation_order}")
             dydt = self.continuous.slopes
         if not (np.isfinite(dydt).all() and np.isfinite(self.y).all()):
             self.converged = False
