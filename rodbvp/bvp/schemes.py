@@ -49,7 +49,9 @@ from rodbvp.bvp.problem import SOLVE_BVP_ORDER, BoundaryValueProblem
 
 #: Lobatto points of the RMS residual estimate: the midpoint +- h sqrt(3/7) / 2, with the
 #: weights 32/45 (midpoint) and 49/90 (each side) of the five-point Lobatto rule on [-1, 1],
-#: halved for the mean over the interval (solve_bvp's estimate, reproduced).
+#: halved for the mean over the interval (solve_bvp's estimate, reproduced).  Kept as solve_bvp's
+#: own literals: :func:`_lobatto_interior` (5) gives the same rule to the last bit or two, and the
+#: order-4 residuals are solve_bvp's to round-off (tests/test_collocation.py).
 LOBATTO_OFFSET = 0.5 * np.sqrt(3.0 / 7.0)
 LOBATTO_WEIGHTS = (32.0 / 45.0, 49.0 / 90.0)
 
