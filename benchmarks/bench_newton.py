@@ -30,13 +30,15 @@ from rodbvp.bvp.collocation import newton_on_mesh
 from rodbvp.bvp.hermite import HermiteInterpolant
 from rodbvp.bvp.problem import T_END, T_START
 from rodbvp.bvp.schemes import CollocationSystem
-from rodbvp.bvp.solve import CHECK_POINTS, SOLVE_BVP_ROUNDOFF_TOL, solve
+from rodbvp.bvp.solve import SOLVE_BVP_ROUNDOFF_TOL, solve
 from rodbvp.exact.helix import Helix
 from rodbvp.problems.helix_problems import clamped_helix
 from rodbvp.problems.straight_rod import elastica_load, elastica_pinned, greenhill
 
 REPEAT = 7
 TOL = 1e-8
+#: Points at which the interpolants are evaluated (the size of the fixed check grid of earlier versions)
+INTERPOLANT_POINTS = 2001
 
 
 def cases():
@@ -99,7 +101,7 @@ def factorisations(system: CollocationSystem, result) -> None:
 
 
 def interpolants(t: np.ndarray, y: np.ndarray, slopes: np.ndarray) -> None:
-    grid = np.linspace(T_START, T_END, CHECK_POINTS)
+    grid = np.linspace(T_START, T_END, INTERPOLANT_POINTS)
     mid = 0.5 * (grid[1:] + grid[:-1])
     scipy_build, spline = timed(lambda: CubicHermiteSpline(t, y, slopes, axis=1))
     own_build, own = timed(lambda: HermiteInterpolant(t, y, slopes))

@@ -3,13 +3,21 @@
 import numpy as np
 import pytest
 from scipy.integrate import solve_ivp
+from scipy.special import ellipe, ellipk
 
 from rodbvp.bc import conditions as C
 from rodbvp.bvp.critical import locate_critical
 from rodbvp.bvp.critical import critical_points_along
 from rodbvp.bvp.linearized import DEFAULT_STEPS, MIN_STEPS, StepsError, constant_jacobians, linearize, sign_fixed
 from rodbvp.bvp.problem import BoundaryValueProblem, ProblemDefinitionError
-from rodbvp.bvp.solve import ConvergenceError, Solution, solution_from_states, solve
+from rodbvp.bvp.solve import (
+    CHECK_POINTS_PER_INTERVAL,
+    ConvergenceError,
+    Solution,
+    check_grid,
+    solution_from_states,
+    solve,
+)
 from rodbvp.energy.models import anisotropic_kirchhoff, isotropic_kirchhoff
 from rodbvp.equations.layout import LayoutError, StateLayout
 from rodbvp.equations.system import RodEquations
@@ -54,7 +62,9 @@ def test_helix_recovered_from_perturbed_guess(support, alpha, s3, rng):
 
 @pytest.mark.parametrize("end_rotation", [0.5, 1.5, 2.5])
 def test_pinned_elastica_matches_elliptic_solution(end_rotation):
-    """sqrt(P) L = 2 K(k), k = sin(theta0 / 2), to 1e-8 in P."""
+    """sqrt(P) L = 2 K(k), k = sin(theta0 / 2), to 1e-8 in P; the elastic energy (1/2) int
+    theta'^2 ds = 4 sqrt(P) (E(k) - (1 - k^2) K(k)) (theta' = 2 k sqrt(P) cos(phi) with
+    sin(theta / 2) = k sin(phi)) and |F| = P, integrated by the check grid's quadrature."""
     load = elastica_load(end_rotation)
     problem, guess = elastica_pinned(load, amplitude=0.9 * end_rotation)
     solution = solve(problem, guess, tol=1e-10)
@@ -62,6 +72,9 @@ def test_pinned_elastica_matches_elliptic_solution(end_rotation):
     theta0 = abs(solution(np.array([-0.5]))[problem.equations.layout.row("psi"), 0])
     assert theta0 == pytest.approx(end_rotation, rel=1e-3)  # the buckled, not the straight state
     assert elastica_load(theta0) == pytest.approx(load, rel=1e-8)
+    m = np.sin(end_rotation / 2) ** 2
+    assert solution.energy == pytest.approx(4 * np.sqrt(load) * (ellipe(m) - (1 - m) * ellipk(m)), rel=1e-10)
+    assert solution.force == pytest.approx(load, rel=1e-10)
 
 
 @pytest.mark.parametrize("order", [4, 6])
@@ -330,6 +343,38 @@ def test_exact_states_that_are_no_solution_are_flagged():
     assert solution_from_states(problem, t, y, p).converged
     bad = solution_from_states(problem, t, y, p + 0.1)
     assert not bad.converged and "ode_residual" in bad.failure
+
+
+def test_check_grid_integrates_quintics_exactly_on_a_graded_mesh(rng):
+    """The check grid holds the nodes at every (CHECK_POINTS_PER_INTERVAL + 1)-th place and
+    the Gauss-Legendre points of each interval between them; its quadrature over [-1/2, 1/2]
+    is exact for polynomials of degree 5 (numpy's integral of the polynomial)."""
+    t = np.sort(np.concatenate([[-0.5, 0.5], rng.uniform(-0.5, 0.5, 17) ** 3 * 4]))
+    t = t[(t >= -0.5) & (t <= 0.5)]
+    grid, weights = check_grid(t)
+    stride = CHECK_POINTS_PER_INTERVAL + 1
+    np.testing.assert_array_equal(grid[::stride], t)
+    assert np.all(np.diff(grid) > 0) and np.all(weights[::stride] == 0)
+    for degree in range(6):
+        poly = np.polynomial.Polynomial(rng.normal(size=degree + 1))
+        exact = poly.integ()(0.5) - poly.integ()(-0.5)
+        assert weights @ poly(grid) == pytest.approx(exact, rel=1e-13, abs=1e-14)
+
+
+@pytest.mark.parametrize("node", [1, 2, 1999, 2000, 3999])
+def test_check_sees_a_bad_node_on_a_mesh_finer_than_any_fixed_grid(node):
+    """On a uniform mesh of 4001 nodes, one node's states 1e-6 off the exact helix: the cubic
+    interpolant's ODE residual is ~1e-6 / h next to it and zero at the nodes.  The check's grid
+    has points inside every interval, so it fails the states (a fixed grid of 2001 points, as
+    before, put its residual points on the mesh's odd nodes and its observables on the even
+    ones, and passed the odd nodes' errors)."""
+    helix = Helix(alpha=0.8, radius=1.0, chi3=0.7, s3=0.9)
+    problem, (t, y, p) = clamped_helix(helix, nodes=4001)
+    assert solution_from_states(problem, t, y, p).converged
+    bad = y.copy()
+    bad[:, node] += 1e-6
+    flagged = solution_from_states(problem, t, bad, p)
+    assert not flagged.converged and "ode_residual" in flagged.failure
 
 
 def test_failure_is_reported_with_advice():

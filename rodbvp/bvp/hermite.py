@@ -18,7 +18,7 @@ The quintic on [t_i, t_i+1] matches values, slopes and second derivatives at bot
 
 it interpolates a smooth function to O(h^6), the cubic to O(h^4).
 Values and slopes are evaluated in one compiled pass.  A solution is built and evaluated
-thousands of times along a branch (its checks on the fine grid, the variational solution's
+thousands of times along a branch (its checks on the check grid, the variational solution's
 Runge-Kutta points, predictors), and scipy's general piecewise polynomial took about 15% of
 the straight Greenhill branch of ``benchmarks/bench_auto.py`` (cProfile).
 ``python benchmarks/bench_newton.py`` measured 64-277 us to build a CubicHermiteSpline of 5-13

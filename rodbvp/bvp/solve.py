@@ -2,10 +2,10 @@
 
 :func:`solve` passes the analytic ``fun_jac`` and ``bc_jac``, warm-starts from a
 previous :class:`Solution` (mesh, values, parameters) or from explicit arrays, and
-checks the result instead of trusting it: the ODE residual on a fine grid, the drift
-of the first integrals F^2 and F.S along s, the quaternion norm (|e3| = 1), and the
-end conditions.  A result that fails a check is reported as not converged, with the
-check that failed and what to try.
+checks the result instead of trusting it: the ODE residual at Gauss points of every mesh
+interval (:func:`check_grid`), the drift of the first integrals F^2 and F.S along s, the
+quaternion norm (|e3| = 1), and the end conditions.  A result that fails a check is
+reported as not converged, with the check that failed and what to try.
 """
 
 from __future__ import annotations
@@ -13,23 +13,26 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 
 import numpy as np
-from scipy.integrate import simpson, solve_bvp
+from scipy.integrate import solve_bvp
 
 from rodbvp.bvp.collocation import interpolated, newton_on_mesh, refined_mesh
 from rodbvp.bvp.hermite import HermiteInterpolant
-from rodbvp.bvp.problem import SOLVE_BVP_ORDER, T_END, T_START, BoundaryValueProblem
+from rodbvp.bvp.problem import SOLVE_BVP_ORDER, BoundaryValueProblem
 from rodbvp.bvp.schemes import continuous_solution
 
 #: Default collocation tolerance handed to solve_bvp (its relative residual).
 DEFAULT_TOL = 1e-9
 #: Default limit on mesh nodes.
 DEFAULT_MAX_NODES = 20000
-#: Points of the fine grid on which solutions are checked and integrated.
-CHECK_POINTS = 2001
-#: That grid and its interval midpoints, built once (every solution is checked on them; read,
-#: never written)
-_CHECK_GRID = np.linspace(T_START, T_END, CHECK_POINTS)
-_CHECK_MIDPOINTS = 0.5 * (_CHECK_GRID[1:] + _CHECK_GRID[:-1])
+#: Gauss-Legendre points per mesh interval at which a solution is checked and its loads are
+#: integrated (:func:`check_grid`).  Three see the largest ODE residual of an interval to at
+#: least 0.68 of its value at order 4 and 0.43 at order 6 (max over 200 points per interval, the
+#: buckled elastica at P = 50), 0.82 of the largest over the mesh at both; the rule integrates
+#: polynomials of degree 5 exactly on each interval.  A grid of fixed size would leave the
+#: intervals of a mesh finer than it unchecked, and cost the same on a mesh of three nodes.
+CHECK_POINTS_PER_INTERVAL = 3
+#: The Gauss-Legendre rule on [-1, 1] (points, weights).
+_GAUSS_POINTS, _GAUSS_WEIGHTS = np.polynomial.legendre.leggauss(CHECK_POINTS_PER_INTERVAL)
 #: A check passes when its measure is below CHECK_FACTOR x tol: solve_bvp controls an
 #: RMS residual per interval, the checks look at maxima on a finer grid.
 CHECK_FACTOR = 1e3
@@ -45,6 +48,22 @@ FORCE_ROUNDOFF = float(np.sqrt(np.finfo(float).eps))
 #: solve_bvp's Newton tolerance where round-off is asked for and Newton on the mesh did not get
 #: there (100 eps is the smallest solve_bvp accepts).
 SOLVE_BVP_ROUNDOFF_TOL = 100 * np.finfo(float).eps
+
+
+def check_grid(t: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """The grid on which a solution on the mesh ``t`` is checked and its loads are integrated, and
+    the weights of the quadrature on it over [-1/2, 1/2]: the nodes, and between each two the
+    CHECK_POINTS_PER_INTERVAL points of the Gauss-Legendre rule on their interval, in order (the
+    nodes at every (CHECK_POINTS_PER_INTERVAL + 1)-th place, with weight 0)."""
+    t = np.asarray(t, dtype=float)
+    half = 0.5 * np.diff(t)[:, None]
+    stride = CHECK_POINTS_PER_INTERVAL + 1
+    grid = np.empty((t.size - 1, stride))
+    weights = np.zeros((t.size - 1, stride))
+    grid[:, 0] = t[:-1]
+    grid[:, 1:] = 0.5 * (t[:-1] + t[1:])[:, None] + half * _GAUSS_POINTS
+    weights[:, 1:] = half * _GAUSS_WEIGHTS
+    return np.append(grid.ravel(), t[-1]), np.append(weights.ravel(), 0.0)
 
 
 class ConvergenceError(RuntimeError):
@@ -77,7 +96,8 @@ class Solution:
     continuous: HermiteInterpolant | None = field(default=None, repr=False, compare=False)
 
     def __post_init__(self) -> None:
-        self._check_states: np.ndarray | None = None
+        self._check_grid: tuple[np.ndarray, np.ndarray] | None = None
+        self._check_states: tuple[np.ndarray, np.ndarray] | None = None
         self._check_observables: dict[str, np.ndarray] | None = None
         self._loads: dict[str, float] | None = None
         # the collocation's continuous solution with the ODE's own slopes: the cubic Hermite
@@ -135,15 +155,28 @@ class Solution:
     def length(self) -> float:
         return self.parameters["L"]
 
+    @property
+    def check_grid(self) -> tuple[np.ndarray, np.ndarray]:
+        """(points, quadrature weights) of the grid on which the solution is checked and its
+        loads are integrated (:func:`check_grid` of its mesh), made once."""
+        if self._check_grid is None:
+            self._check_grid = check_grid(self.t)
+        return self._check_grid
+
     def check_grid_states(self) -> np.ndarray:
-        """The states on the CHECK_POINTS grid, evaluated once (a Solution's states do not
+        """The states on the :attr:`check_grid`, evaluated once (a Solution's states do not
         change)."""
+        return self.check_grid_states_and_derivatives()[0]
+
+    def check_grid_states_and_derivatives(self) -> tuple[np.ndarray, np.ndarray]:
+        """(states, their t-derivatives) on the :attr:`check_grid` (the interpolant's), evaluated
+        once."""
         if self._check_states is None:
-            self._check_states = self(_CHECK_GRID)
+            self._check_states = self.with_derivatives(self.check_grid[0])
         return self._check_states
 
     def check_grid_observables(self) -> dict[str, np.ndarray]:
-        """The observables on the CHECK_POINTS grid, evaluated once (for the checks and the
+        """The observables on the :attr:`check_grid`, evaluated once (for the checks and the
         loads)."""
         if self._check_observables is None:
             self._check_observables = self.problem.observables(self.check_grid_states(), self.p)
@@ -166,34 +199,38 @@ class Solution:
 
     @property
     def energy(self) -> float:
-        """Elastic energy int F ds (Simpson's rule on the check grid)."""
+        """Elastic energy int F ds (the check grid's Gauss-Legendre quadrature)."""
         return self.loads()["energy"]
 
     def loads(self) -> dict[str, float]:
-        """f = |F|, j = J (NaN where F = 0 to round-off, FORCE_ROUNDOFF), nu, energy, s3 (at the
-        first end) and L: the columns of a branch table, computed once from
-        :meth:`check_grid_observables`."""
+        """f = |F|, j = J (their means along the rod; J NaN where F = 0 to round-off,
+        FORCE_ROUNDOFF), nu, energy, s3 (at the first end) and L: the columns of a branch table,
+        computed once from :meth:`check_grid_observables`, the means and the energy by the
+        quadrature of the :attr:`check_grid`."""
         if self._loads is None:
             obs = self.check_grid_observables()
+            weights = self.check_grid[1]
             force = np.sqrt(obs["F_squared"])
+            mean_force = float(weights @ force)
             # the terms F is a sum of (eq:vecF: S', kappa_3 S, kappa S_3, kappa.S - F - nu)
             scale = (obs["S1"] ** 2 + obs["S2"] ** 2 + obs["S3"] ** 2 + abs(self.nu)
                      + np.abs(obs["kappa_dot_S"]) + np.abs(obs["energy_density"])).max()
-            if force.mean() > FORCE_ROUNDOFF * scale:
-                j = float((obs["F_dot_S"] / force).mean())
+            if mean_force > FORCE_ROUNDOFF * scale:
+                j = float(weights @ (obs["F_dot_S"] / force))
             else:
                 j = float("nan")  # F = 0 to round-off: its direction, and J with it, is noise
-            self._loads = {"f": float(force.mean()), "j": j, "nu": self.nu,
-                           "energy": float(simpson(obs["energy_density"], x=_CHECK_GRID) * self.length),
+            self._loads = {"f": mean_force, "j": j, "nu": self.nu,
+                           "energy": float(weights @ obs["energy_density"]) * self.length,
                            "s3": float(obs["S3"][0]), "L": self.length}
         return dict(self._loads)
 
 
 def check(solution: Solution, tol: float) -> dict[str, float]:
-    """Measures of a solution's quality on a fine grid (all should be ~tol or below)."""
+    """Measures of a solution's quality on its :attr:`~Solution.check_grid` (all should be ~tol
+    or below)."""
     problem = solution.problem
-    y, dy = solution.with_derivatives(_CHECK_MIDPOINTS)
-    f = problem.fun(_CHECK_MIDPOINTS, y, solution.p)
+    y, dy = solution.check_grid_states_and_derivatives()
+    f = problem.fun(solution.check_grid[0], y, solution.p)
     ode = np.abs(dy - f) / (1.0 + np.abs(f))
     obs = solution.check_grid_observables()
     F2, FS = obs["F_squared"], obs["F_dot_S"]
@@ -239,7 +276,7 @@ def solve(problem: BoundaryValueProblem, guess, tol: float = DEFAULT_TOL,
         mesh t (m,) in [-1/2, 1/2], states y (n, m), unknowns p (k,).
     tol : float
         solve_bvp's tolerance (relative collocation residual); the checks allow
-        ``CHECK_FACTOR`` x tol on the fine grid.
+        ``CHECK_FACTOR`` x tol on the :func:`check_grid`.
     max_nodes : int
         Limit of the adaptive mesh.
     raise_on_failure : bool

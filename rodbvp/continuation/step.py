@@ -26,7 +26,7 @@ from scipy.optimize import root_scalar
 
 from rodbvp.bvp.problem import T_END, T_START, BoundaryValueProblem, TrivialState
 from rodbvp.bvp.schemes import RESIDUAL_ORDERS
-from rodbvp.bvp.solve import CHECK_POINTS, Solution, solution_from_states, solve
+from rodbvp.bvp.solve import Solution, solution_from_states, solve
 from rodbvp.continuation.arclength import ArclengthProblem, point_vector
 from rodbvp.continuation.points import BranchScales, Point
 
@@ -118,6 +118,13 @@ def correct(extended: BoundaryValueProblem, origin: Point, direction: np.ndarray
     return solution
 
 
+#: Points of the uniform grid along the rod on which a corrector's offsets are measured
+#: (:func:`step_offset`, :func:`trivial_offset`): a jump to another branch, or off the trivial
+#: one, is a change of shape along the whole rod, not within one mesh interval.
+OFFSET_POINTS = 200
+_OFFSET_GRID = np.linspace(T_START, T_END, OFFSET_POINTS)
+
+
 def step_offset(origin: Point, new: Point, direction: np.ndarray, ds: float,
                 scales: BranchScales) -> float:
     """How far ``new`` lies from the line u_origin + s W^-1 direction, relative to ``ds``:
@@ -126,7 +133,7 @@ def step_offset(origin: Point, new: Point, direction: np.ndarray, ds: float,
     n = origin.solution.y.shape[0]
     secant = scales.scaled(new.u - origin.u)
     offset_u = np.linalg.norm(secant - (secant @ direction) * direction)
-    t = np.linspace(T_START, T_END, CHECK_POINTS // 10)
+    t = _OFFSET_GRID
     along = float(secant @ direction)
     predicted = origin.solution(t) + along * origin.linearization.perturbation(direction / scales.weights, t)
     weights = scales.weights[:n, None]
@@ -139,7 +146,7 @@ def trivial_offset(solution: Solution, scales: BranchScales) -> float:
     branch's scaled coordinates (max over the states along the rod and the unknowns)."""
     problem = solution.problem
     trivial = problem.trivial(solution.parameters)
-    t = np.linspace(T_START, T_END, CHECK_POINTS // 10)
+    t = _OFFSET_GRID
     n = solution.y.shape[0]
     offset = np.abs(scales.weights[:n, None] * (solution(t) - trivial.states(t))).max()
     for i, name in enumerate(problem.unknowns):
