@@ -137,7 +137,10 @@ def _trajectory(propagator, start, steps):
     constant-coefficient problem on the uniform grid of the propagator's step."""
     size = start.size
     out = np.empty((steps + 1, size))
-    out[0] = start
+    # element by element: a row assigned from an array is shape-checked, and Numba compiles the
+    # formatting of that check's error message with the kernel, 1.9 of its 2.2 s at a cold start
+    for i in range(size):
+        out[0, i] = start[i]
     for step in range(steps):
         for i in range(size):
             total = 0.0
