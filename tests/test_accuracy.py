@@ -109,3 +109,31 @@ def test_coarse_mesh_keeps_both_ends(nodes):
     coarse = coarse_mesh(t)
     assert coarse[0] == t[0] and coarse[-1] == t[-1] and np.all(np.isin(coarse, t))
     assert coarse.size == (nodes + 1) // 2 + (nodes % 2 == 0)
+
+
+@pytest.mark.parametrize("nodes", [3, 5])
+def test_a_branch_switched_from_a_coarse_mesh_refines_at_its_first_step(nodes):
+    """The straight elastica is exact on a mesh of three nodes, and its BP is located on it;
+    the buckled branch's first step must resolve the bifurcation mode (a half sine), which that
+    mesh carries at 3-5 points.  Its corrector refines as far as max_nodes: the branch reaches
+    its bound with every point within the accuracy of the elliptic solution, its first step at
+    the ds asked for (with the mesh growth of later steps, at most twofold, it was halved eleven
+    times at 5 nodes, and at 3 nodes the branch ended at ds_min), and it takes as many steps
+    as the branch switched from a mesh of 101 nodes."""
+    accuracy = 1e-8
+
+    def buckled_from(start_nodes: int):
+        problem, guess = elastica_pinned(0.0, nodes=start_nodes)
+        engine = Continuation(problem, "P", ContinuationSettings(ds=1.0, ds_max=5.0, max_steps=10,
+                                                                   bounds=(-1.0, 12.0), accuracy=accuracy))
+        straight = engine.run(engine.start_point(guess))
+        assert {point.solution.t.size for point in straight.points} == {start_nodes}
+        engine.settings = ContinuationSettings(ds=1.0, ds_max=3.0, max_steps=40, bounds=(0.0, 30.0), accuracy=accuracy)
+        return engine.switch(straight, straight.of_type("BP")[0], senses=(1.0,))[0]
+
+    branch = buckled_from(nodes)
+    assert branch.stop.name == "BOUND" and not branch.warnings
+    assert branch.points[1].ds == 1.0 and len(branch.points) <= len(buckled_from(101).points) + 1
+    frame = branch.frame
+    rows = frame[frame["value"] > np.pi ** 2 + 1e-6]
+    assert max(_distance_from_exact(P, theta) for P, theta in zip(rows["value"], rows["end_rotation"])) <= accuracy

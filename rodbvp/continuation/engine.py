@@ -450,13 +450,18 @@ class Continuation:
         branch by construction: ``stay_on_trivial`` is not applied to it."""
         s = self.settings
         tol = s.tol if tol is None else tol
+        # the first step of a switched branch starts at its BP, on the mesh the parent branch
+        # refined for its own states, which may not resolve the bifurcation mode at all (a
+        # straight rod, exact on 3 nodes): its corrector refines as far as max_nodes
+        first_switched = switched and current.type == "EP" and current.ds == 0.0
         solution = correct(self.extended, current, current.tangent, ds, scales, tol, s.max_nodes,
-                           previous=previous, trivial=self._held_to_trivial(switched))
+                           previous=previous, trivial=self._held_to_trivial(switched),
+                           bounded_growth=not first_switched)
         if not solution.converged:
             return None, solution.failure
         new = self.analyse(solution, current.tangent, scales, steps=s.detection_steps)
         new.tol = tol
-        if switched and current.type == "EP" and current.ds == 0.0:
+        if first_switched:
             # the first step of a switched branch starts along the kernel direction transverse to
             # the parent branch, which is the new branch's tangent only at a pitchfork (at a
             # transcritical point the new tangent leans along the parent's, by an angle set by

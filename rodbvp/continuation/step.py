@@ -31,7 +31,10 @@ from rodbvp.continuation.arclength import ArclengthProblem, point_vector
 from rodbvp.continuation.points import BranchScales, Point
 
 #: A corrector may grow the mesh by at most this factor before the step is rejected: one
-#: that needs many more nodes than its predictor has gone astray (the step was too long).
+#: that needs many more nodes than its predictor has gone astray (the step was too long).  Not
+#: the first step of a switched branch (:func:`correct`): the bifurcation mode it follows was
+#: never resolved on the parent's mesh, and from a helix's or a straight rod's (exact on a few
+#: nodes) the step was halved 4-11 times and the branch crawled, or ended at ds_min.
 MESH_GROWTH_LIMIT = 2
 #: The fraction of the tolerance the coarsened residual may reach.
 COARSENING_SAFETY = 0.5
@@ -92,15 +95,17 @@ def predict(point: Point, direction: np.ndarray, ds: float, scales: BranchScales
 def correct(extended: BoundaryValueProblem, origin: Point, direction: np.ndarray, ds: float,
             scales: BranchScales, tol: float, max_nodes: int,
             guess: tuple[np.ndarray, np.ndarray, np.ndarray] | None = None,
-            previous: Point | None = None, trivial: bool = False) -> Solution:
+            previous: Point | None = None, trivial: bool = False, bounded_growth: bool = True) -> Solution:
     """The corrector from ``origin`` along the unit scaled ``direction`` at arclength ``ds``,
     solved to round-off.
 
     Without a ``guess`` the predictor of :func:`predict` (quadratic through ``previous`` when
     given) on the origin's mesh, coarsened where the residual leaves room, which may grow by
-    MESH_GROWTH_LIMIT; with one (t, y, p) the collocation equations are solved on its mesh as
-    it is (the fixed-mesh correctors of special-point location).  With ``trivial`` (a branch
-    held to the trivial branch) the :func:`trivial_corrector` on that mesh, where it has one.
+    MESH_GROWTH_LIMIT (without ``bounded_growth`` up to ``max_nodes``: the first step of a
+    switched branch, whose predictor carries a mode the parent branch's mesh was never refined
+    for); with one (t, y, p) the collocation equations are solved on its mesh as it is (the
+    fixed-mesh correctors of special-point location).  With ``trivial`` (a branch held to the
+    trivial branch) the :func:`trivial_corrector` on that mesh, where it has one.
     """
     fixed = guess is not None
     if trivial:
@@ -112,7 +117,7 @@ def correct(extended: BoundaryValueProblem, origin: Point, direction: np.ndarray
         mesh = coarsened_mesh(origin.solution, tol, scales.base_nodes)
         guess = predict(origin, direction, ds, scales, mesh, previous)
     problem = ArclengthProblem(extended, origin.u, scales.weights * direction, ds)
-    nodes = min(max_nodes, MESH_GROWTH_LIMIT * guess[0].size)
+    nodes = min(max_nodes, MESH_GROWTH_LIMIT * guess[0].size) if bounded_growth else max_nodes
     solution = solve(problem, guess, tol=tol, max_nodes=nodes, fixed_mesh=fixed, roundoff=True)
     solution.problem = extended
     return solution
