@@ -9,7 +9,7 @@ apart the two results are; then, for the converged Jacobian of each case, one fa
 and one solve by SuperLU as solve_bvp calls it (``splu``, COLAMD order) against the structured
 elimination (:mod:`rodbvp.bvp.block_elimination`), with both solutions' backward errors; and
 the solution's cubic Hermite interpolant built and evaluated (values and slopes at the 2000
-midpoints of the fine check grid) by scipy's ``CubicHermiteSpline`` and by
+midpoints of a uniform grid of INTERPOLANT_POINTS) by scipy's ``CubicHermiteSpline`` and by
 :class:`rodbvp.bvp.hermite.HermiteInterpolant`.
 
     python benchmarks/bench_newton.py

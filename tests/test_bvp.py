@@ -14,7 +14,7 @@ from rodbvp.bvp.solve import (
     CHECK_POINTS_PER_INTERVAL,
     ConvergenceError,
     Solution,
-    check_grid,
+    check_grid_on,
     solution_from_states,
     solve,
 )
@@ -345,17 +345,18 @@ def test_exact_states_that_are_no_solution_are_flagged():
     assert not bad.converged and "ode_residual" in bad.failure
 
 
-def test_check_grid_integrates_quintics_exactly_on_a_graded_mesh(rng):
+def test_check_grid_integrates_polynomials_exactly_on_a_graded_mesh(rng):
     """The check grid holds the nodes at every (CHECK_POINTS_PER_INTERVAL + 1)-th place and
     the Gauss-Legendre points of each interval between them; its quadrature over [-1/2, 1/2]
-    is exact for polynomials of degree 5 (numpy's integral of the polynomial)."""
+    is exact for polynomials of degree 2 CHECK_POINTS_PER_INTERVAL - 1 (numpy's integral of
+    the polynomial)."""
     t = np.sort(np.concatenate([[-0.5, 0.5], rng.uniform(-0.5, 0.5, 17) ** 3 * 4]))
     t = t[(t >= -0.5) & (t <= 0.5)]
-    grid, weights = check_grid(t)
+    grid, weights = check_grid_on(t)
     stride = CHECK_POINTS_PER_INTERVAL + 1
     np.testing.assert_array_equal(grid[::stride], t)
     assert np.all(np.diff(grid) > 0) and np.all(weights[::stride] == 0)
-    for degree in range(6):
+    for degree in range(2 * CHECK_POINTS_PER_INTERVAL):
         poly = np.polynomial.Polynomial(rng.normal(size=degree + 1))
         exact = poly.integ()(0.5) - poly.integ()(-0.5)
         assert weights @ poly(grid) == pytest.approx(exact, rel=1e-13, abs=1e-14)

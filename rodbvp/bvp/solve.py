@@ -3,7 +3,7 @@
 :func:`solve` passes the analytic ``fun_jac`` and ``bc_jac``, warm-starts from a
 previous :class:`Solution` (mesh, values, parameters) or from explicit arrays, and
 checks the result instead of trusting it: the ODE residual at Gauss points of every mesh
-interval (:func:`check_grid`), the drift of the first integrals F^2 and F.S along s, the
+interval (:func:`check_grid_on`), the drift of the first integrals F^2 and F.S along s, the
 quaternion norm (|e3| = 1), and the end conditions.  A result that fails a check is
 reported as not converged, with the check that failed and what to try.
 """
@@ -25,12 +25,14 @@ DEFAULT_TOL = 1e-9
 #: Default limit on mesh nodes.
 DEFAULT_MAX_NODES = 20000
 #: Gauss-Legendre points per mesh interval at which a solution is checked and its loads are
-#: integrated (:func:`check_grid`).  Three see the largest ODE residual of an interval to at
-#: least 0.68 of its value at order 4 and 0.43 at order 6 (max over 200 points per interval, the
-#: buckled elastica at P = 50), 0.82 of the largest over the mesh at both; the rule integrates
-#: polynomials of degree 5 exactly on each interval.  A grid of fixed size would leave the
-#: intervals of a mesh finer than it unchecked, and cost the same on a mesh of three nodes.
-CHECK_POINTS_PER_INTERVAL = 3
+#: integrated (:func:`check_grid_on`).  Five see 0.96-1.00 of the largest ODE residual over the
+#: mesh (against 200 points per interval; the buckled elastica at P = 20, 50, 90 solved at tol
+#: 1e-6, 1e-7, 1e-8, orders 4 and 6), three 0.79-0.84 at order 4 and down to 0.45 at order 6
+#: (their middle point is a collocation point of order 4, where the residual vanishes); the
+#: rule integrates polynomials of degree 9 exactly on each interval.  A grid of fixed size
+#: would leave the intervals of a mesh finer than it unchecked, and cost the same on a mesh of
+#: three nodes.
+CHECK_POINTS_PER_INTERVAL = 5
 #: The Gauss-Legendre rule on [-1, 1] (points, weights).
 _GAUSS_POINTS, _GAUSS_WEIGHTS = np.polynomial.legendre.leggauss(CHECK_POINTS_PER_INTERVAL)
 #: A check passes when its measure is below CHECK_FACTOR x tol: solve_bvp controls an
@@ -50,7 +52,7 @@ FORCE_ROUNDOFF = float(np.sqrt(np.finfo(float).eps))
 SOLVE_BVP_ROUNDOFF_TOL = 100 * np.finfo(float).eps
 
 
-def check_grid(t: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+def check_grid_on(t: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """The grid on which a solution on the mesh ``t`` is checked and its loads are integrated, and
     the weights of the quadrature on it over [-1/2, 1/2]: the nodes, and between each two the
     CHECK_POINTS_PER_INTERVAL points of the Gauss-Legendre rule on their interval, in order (the
@@ -158,9 +160,9 @@ class Solution:
     @property
     def check_grid(self) -> tuple[np.ndarray, np.ndarray]:
         """(points, quadrature weights) of the grid on which the solution is checked and its
-        loads are integrated (:func:`check_grid` of its mesh), made once."""
+        loads are integrated (:func:`check_grid_on` of its mesh), made once."""
         if self._check_grid is None:
-            self._check_grid = check_grid(self.t)
+            self._check_grid = check_grid_on(self.t)
         return self._check_grid
 
     def check_grid_states(self) -> np.ndarray:
@@ -220,7 +222,7 @@ class Solution:
             else:
                 j = float("nan")  # F = 0 to round-off: its direction, and J with it, is noise
             self._loads = {"f": mean_force, "j": j, "nu": self.nu,
-                           "energy": float(weights @ obs["energy_density"]) * self.length,
+                           "energy": float(weights @ obs["energy_density"] * self.length),
                            "s3": float(obs["S3"][0]), "L": self.length}
         return dict(self._loads)
 
@@ -276,7 +278,7 @@ def solve(problem: BoundaryValueProblem, guess, tol: float = DEFAULT_TOL,
         mesh t (m,) in [-1/2, 1/2], states y (n, m), unknowns p (k,).
     tol : float
         solve_bvp's tolerance (relative collocation residual); the checks allow
-        ``CHECK_FACTOR`` x tol on the :func:`check_grid`.
+        ``CHECK_FACTOR`` x tol on the :func:`check_grid_on`.
     max_nodes : int
         Limit of the adaptive mesh.
     raise_on_failure : bool
