@@ -137,3 +137,21 @@ def test_a_branch_switched_from_a_coarse_mesh_refines_at_its_first_step(nodes):
     frame = branch.frame
     rows = frame[frame["value"] > np.pi ** 2 + 1e-6]
     assert max(_distance_from_exact(P, theta) for P, theta in zip(rows["value"], rows["end_rotation"])) <= accuracy
+
+
+@pytest.mark.parametrize("nodes", [3, 101])
+def test_a_long_first_step_of_a_switched_branch_stays_on_its_branch(nodes):
+    """A first step of ds = 20 from the pinned elastica's first BP: its corrector, free to refine
+    the mesh, converged on the third buckling mode (P = 89.4 = 9 P(theta0), 8 off the first
+    mode's branch).  It is rejected for landing off the plane of the BP's kernel, and the step is
+    halved until it lands on the first mode's branch (the elliptic solution, to the accuracy)."""
+    accuracy = 1e-8
+    problem, guess = elastica_pinned(0.0, nodes=nodes)
+    engine = Continuation(problem, "P", ContinuationSettings(ds=1.0, ds_max=5.0, max_steps=10, bounds=(-1.0, 12.0),
+                                                               accuracy=accuracy))
+    straight = engine.run(engine.start_point(guess))
+    engine.settings = ContinuationSettings(ds=20.0, ds_max=20.0, max_steps=1, bounds=(0.0, 1e4), accuracy=accuracy)
+    branch = engine.switch(straight, straight.of_type("BP")[0], senses=(1.0,))[0]
+    first = branch.frame.iloc[1]
+    assert branch.points[1].ds < 20.0
+    assert _distance_from_exact(first["value"], first["end_rotation"]) <= accuracy

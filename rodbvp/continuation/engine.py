@@ -39,7 +39,7 @@ import numpy as np
 from rodbvp.bvp.problem import BoundaryValueProblem
 from rodbvp.bvp.solve import Solution, solve
 from rodbvp.continuation.accuracy import meet_accuracy, next_tolerance
-from rodbvp.continuation.analysis import analyse, kernel_dimension
+from rodbvp.continuation.analysis import analyse, kernel_dimension, null_space
 from rodbvp.continuation.arclength import ArclengthProblem, continuation_problem, point_vector
 from rodbvp.continuation.branch import BranchWriter, load_branch, load_solution, read_points
 from rodbvp.continuation.events import Bound, BranchPoint, DoubleKernel, Finding, Fold, user_events
@@ -466,7 +466,15 @@ class Continuation:
             # the parent branch, which is the new branch's tangent only at a pitchfork (at a
             # transcritical point the new tangent leans along the parent's, by an angle set by
             # second derivatives): the corrector on the hyperplane across that direction lands
-            # on the new branch, and the turn and offset checks start from its own tangent
+            # on the new branch, and the turn check starts from its own tangent.  It lands within
+            # O(ds) of the plane the BP's kernel spans (the parent's tangent and the bifurcation
+            # direction), a corrector that jumped to another branch far off it (a higher buckling
+            # mode of the pinned elastica, at ds = 20 from the first BP)
+            kernel = null_space(current, scales, max(kernel_dimension(current.linearization, scales), 1))
+            offset = step_offset(current, new, kernel, ds, scales)
+            if offset > np.tan(s.max_turn):
+                return None, (f"the first step landed {offset:.3g} ds off the plane of the BP's kernel (> "
+                              f"tan(max_turn) = {np.tan(s.max_turn):.3g}): a jump to another branch")
             return self._accurate(new, current, ds, scales, s.detection_steps), ""
         turn = np.arccos(np.clip(new.tangent @ current.tangent, -1.0, 1.0))
         if turn > s.max_turn:

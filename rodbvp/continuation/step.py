@@ -134,13 +134,16 @@ def step_offset(origin: Point, new: Point, direction: np.ndarray, ds: float,
                 scales: BranchScales) -> float:
     """How far ``new`` lies from the line u_origin + s W^-1 direction, relative to ``ds``:
     the larger of the offset of u = (y(-1/2), p) and that of the states along the rod
-    (max over a grid, so that a jump with the same end values is seen too)."""
+    (max over a grid, so that a jump with the same end values is seen too).  ``direction``
+    may also be a matrix of orthonormal columns (scaled): the offset is then from the plane
+    (or space) through u_origin that they span."""
     n = origin.solution.y.shape[0]
+    basis = direction.reshape(direction.shape[0], -1)
     secant = scales.scaled(new.u - origin.u)
-    offset_u = np.linalg.norm(secant - (secant @ direction) * direction)
+    along = basis @ (basis.T @ secant)  # the secant's part in the line or plane
+    offset_u = np.linalg.norm(secant - along)
     t = _OFFSET_GRID
-    along = float(secant @ direction)
-    predicted = origin.solution(t) + along * origin.linearization.perturbation(direction / scales.weights, t)
+    predicted = origin.solution(t) + origin.linearization.perturbation(along / scales.weights, t)
     weights = scales.weights[:n, None]
     offset_y = np.abs(weights * (new.solution(t) - predicted)).max()
     return float(max(offset_u, offset_y) / abs(ds))
