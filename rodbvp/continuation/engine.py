@@ -282,8 +282,8 @@ class Continuation:
         # as they were analysed: the last point is an accepted one; the point before it may be
         # the first point or a located special point (variational_steps)
         accepted = before_row["type"] == "" and int(before_row["point"]) != 0
-        before_point = self.analyse(before, secant, scales,
-                                    steps=self.settings.detection_steps if accepted else self.settings.variational_steps)
+        steps = self.settings.detection_steps if accepted else self.settings.variational_steps
+        before_point = self.analyse(before, secant, scales, steps=steps)
         current = self.analyse(last, secant, scales, steps=self.settings.detection_steps)
         before_point.ds, current.ds = float(before_row["ds"] or 0.0), float(last_row["ds"])
         for point, row in ((before_point, before_row), (current, last_row)):
@@ -385,9 +385,10 @@ class Continuation:
                 if far or any(stop(new.solution) for stop in s.stop_when):
                     self._record(branch, self._labelled(new, "EP"), step)
                     branch.stop = Stop.CONDITION
+                    where = f"{self.parameter} = {new.parameter:.10g}"
                     branch.stop_detail = (f"the displacement from the trivial solution exceeds max_displacement = "
-                                          f"{s.max_displacement:g} at {self.parameter} = {new.parameter:.10g}"
-                                          if far else f"a stop_when condition at {self.parameter} = {new.parameter:.10g}")
+                                          f"{s.max_displacement:g} at {where}" if far
+                                          else f"a stop_when condition at {where}")
                     break
                 # 7: record, grow (the step and, with accuracy, the tolerance)
                 if s.adapt_tol and not new.error <= s.accuracy:
