@@ -49,9 +49,10 @@ def cases():
     yield "clamped helix", *clamped_helix(Helix(alpha=0.6, radius=1.3, chi3=2 / 3, s3=1.2))
 
 
-def timed(function) -> tuple[float, object]:
+def timed(function, repeat: int = REPEAT) -> tuple[float, object]:
+    """(the median wall time of ``repeat`` calls of ``function``, its last result)."""
     times, result = [], None
-    for _ in range(REPEAT):
+    for _ in range(repeat):
         start = time.perf_counter()
         result = function()
         times.append(time.perf_counter() - start)

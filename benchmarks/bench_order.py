@@ -21,9 +21,7 @@ Newton solves on the mesh.
 from __future__ import annotations
 
 import argparse
-import statistics
 import sys
-import time
 from pathlib import Path
 
 import numpy as np
@@ -37,6 +35,7 @@ from rodbvp.problems.straight_rod import elastica_load, elastica_pinned
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from bench_auto import elastica_height  # noqa: E402  (the exact end height, 2 E/K - 1)
+from bench_newton import timed  # noqa: E402
 
 LOAD = 70.0
 MESHES = (21, 41, 81, 161, 321)
@@ -45,15 +44,6 @@ MESHES = (21, 41, 81, 161, 321)
 REFERENCE_TOL = 1e-9
 REFERENCE_POINTS = 4001
 REPEAT = 5
-
-
-def median_time(function) -> float:
-    times = []
-    for _ in range(REPEAT):
-        start = time.perf_counter()
-        function()
-        times.append(time.perf_counter() - start)
-    return statistics.median(times)
 
 
 def main() -> None:
@@ -87,7 +77,7 @@ def main() -> None:
             row.append((abs(abs(result.y[psi, 0]) - rotation), abs(result.y[z, -1] - height),
                         float((np.abs(values - exact) / scale).max()),
                         float((np.abs(slopes - f) / (1.0 + np.abs(f))).max())))
-            times.append(median_time(lambda: newton_on_mesh(ordered, t, *start)))
+            times.append(timed(lambda: newton_on_mesh(ordered, t, *start), REPEAT)[0])
         orders = ([np.log2(a[2] / b[2]) for a, b in zip(previous, row)] if previous is not None
                   else [np.nan] * len(row))
         cells = [f"{e[0]:.2e}  {e[1]:.2e}  {e[2]:.2e}  {o:4.2f}  {e[3]:.2e}  {1e3 * dt:5.2f} ms"
