@@ -46,7 +46,7 @@ see.  So both codes run the same slightly anisotropic rod, chi2 = 1 + EPS: rodbv
 material-frame layout.
 
 ``--order 6`` runs rodbvp's problems in its sixth-order collocation (MIRK6 with a quintic
-continuous solution, :mod:`rodbvp.bvp.collocation`) instead of solve_bvp's order 4.
+continuous solution, :mod:`rodbvp.bvp.schemes`) instead of solve_bvp's order 4.
 
 ``--trivial`` holds rodbvp's straight branches to the problems' closed-form trivial branches
 (``stay_on_trivial``), as a user who knows them would; AUTO has no such option.  The elastica's

@@ -9,13 +9,13 @@ of its error**, and the tolerance of the next corrector is chosen from it:
 * **the estimate** (Richardson): the same corrector -- the same arclength condition -- is
   solved again on the point's mesh with every other node removed, with Newton to round-off.
   solve_bvp's collocation (Lobatto IIIA, three stages) is of order 4 at the mesh nodes (a
-  problem's ``collocation_order``, 6 for MIRK6), and the parameters are global unknowns of the same system, so halving a mesh in
-  the asymptotic range multiplies their error by 2^4.  solve_bvp's meshes are graded and not
-  always in that range: on the buckled elastica (exact: elliptic integrals) the estimate with
-  2^4 - 1 came out up to 2.2 times below the distance of the points from the exact branch.  The
-  error of the point is therefore taken as the difference of the two over 2^q - 1 with q = 3,
-  the residual's order, the safe side of that range (:func:`estimate_order`; at collocation order
-  6, q = 5).  What is compared is u =
+  problem's ``collocation_order``, 6 for MIRK6), and the parameters are global unknowns of the
+  same system, so halving a mesh in the asymptotic range multiplies their error by 2^4.
+  solve_bvp's meshes are graded and not always in that range: on the buckled elastica (exact:
+  elliptic integrals) the estimate with 2^4 - 1 came out up to 2.2 times below the distance of
+  the points from the exact branch.  The error of the point is therefore taken as the
+  difference of the two over 2^q - 1 with q = 3, the residual's order, the safe side of that
+  range (:func:`estimate_order`; at collocation order 6, q = 5).  What is compared is u =
   (y(-L/2), p) and y(L/2): the loads at both ends (the internal force and moment, through the
   curvatures), the states at the second end (its position and rotation, which the branch tables
   report) and every unknown parameter, the continuation parameter among them, each relative to
