@@ -111,6 +111,17 @@ def test_coarse_mesh_keeps_both_ends(nodes):
     assert coarse.size == (nodes + 1) // 2 + (nodes % 2 == 0)
 
 
+def _switched_from_straight(nodes: int, accuracy: float, **buckled) -> tuple:
+    """(the straight pinned elastica from P = 0 past its first BP on a uniform mesh of ``nodes``,
+    the branch switched there in the sense +1 under ``buckled`` settings)."""
+    problem, guess = elastica_pinned(0.0, nodes=nodes)
+    engine = Continuation(problem, "P", ContinuationSettings(ds=1.0, ds_max=5.0, max_steps=10, bounds=(-1.0, 12.0),
+                                                               accuracy=accuracy))
+    straight = engine.run(engine.start_point(guess))
+    engine.settings = ContinuationSettings(accuracy=accuracy, **buckled)
+    return straight, engine.switch(straight, straight.of_type("BP")[0], senses=(1.0,))[0]
+
+
 @pytest.mark.parametrize("nodes", [3, 5])
 def test_a_branch_switched_from_a_coarse_mesh_refines_at_its_first_step(nodes):
     """The straight elastica is exact on a mesh of three nodes, and its BP is located on it;
@@ -121,19 +132,13 @@ def test_a_branch_switched_from_a_coarse_mesh_refines_at_its_first_step(nodes):
     times at 5 nodes, and at 3 nodes the branch ended at ds_min), and it takes as many steps
     as the branch switched from a mesh of 101 nodes."""
     accuracy = 1e-8
-
-    def buckled_from(start_nodes: int):
-        problem, guess = elastica_pinned(0.0, nodes=start_nodes)
-        engine = Continuation(problem, "P", ContinuationSettings(ds=1.0, ds_max=5.0, max_steps=10,
-                                                                   bounds=(-1.0, 12.0), accuracy=accuracy))
-        straight = engine.run(engine.start_point(guess))
-        assert {point.solution.t.size for point in straight.points} == {start_nodes}
-        engine.settings = ContinuationSettings(ds=1.0, ds_max=3.0, max_steps=40, bounds=(0.0, 30.0), accuracy=accuracy)
-        return engine.switch(straight, straight.of_type("BP")[0], senses=(1.0,))[0]
-
-    branch = buckled_from(nodes)
+    buckled = dict(ds=1.0, ds_max=3.0, max_steps=40, bounds=(0.0, 30.0))
+    straight, branch = _switched_from_straight(nodes, accuracy, **buckled)
+    assert {point.solution.t.size for point in straight.points} == {nodes}
     assert branch.stop.name == "BOUND" and not branch.warnings
-    assert branch.points[1].ds == 1.0 and len(branch.points) <= len(buckled_from(101).points) + 1
+    straight_101, reference = _switched_from_straight(101, accuracy, **buckled)
+    assert {point.solution.t.size for point in straight_101.points} == {101}
+    assert branch.points[1].ds == 1.0 and len(branch.points) <= len(reference.points) + 1
     frame = branch.frame
     rows = frame[frame["value"] > np.pi ** 2 + 1e-6]
     assert max(_distance_from_exact(P, theta) for P, theta in zip(rows["value"], rows["end_rotation"])) <= accuracy
@@ -146,12 +151,7 @@ def test_a_long_first_step_of_a_switched_branch_stays_on_its_branch(nodes):
     mode's branch).  It is rejected for landing off the plane of the BP's kernel, and the step is
     halved until it lands on the first mode's branch (the elliptic solution, to the accuracy)."""
     accuracy = 1e-8
-    problem, guess = elastica_pinned(0.0, nodes=nodes)
-    engine = Continuation(problem, "P", ContinuationSettings(ds=1.0, ds_max=5.0, max_steps=10, bounds=(-1.0, 12.0),
-                                                               accuracy=accuracy))
-    straight = engine.run(engine.start_point(guess))
-    engine.settings = ContinuationSettings(ds=20.0, ds_max=20.0, max_steps=1, bounds=(0.0, 1e4), accuracy=accuracy)
-    branch = engine.switch(straight, straight.of_type("BP")[0], senses=(1.0,))[0]
+    _, branch = _switched_from_straight(nodes, accuracy, ds=20.0, ds_max=20.0, max_steps=1, bounds=(0.0, 1e4))
     first = branch.frame.iloc[1]
     assert branch.points[1].ds < 20.0
     assert _distance_from_exact(first["value"], first["end_rotation"]) <= accuracy
