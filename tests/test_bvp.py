@@ -378,6 +378,25 @@ def test_check_sees_a_bad_node_on_a_mesh_finer_than_any_fixed_grid(node):
     assert not flagged.converged and "ode_residual" in flagged.failure
 
 
+@pytest.mark.parametrize("order", [4, 6])
+def test_check_tolerates_roundoff_on_tiny_intervals_and_still_sees_a_bad_node(order):
+    """The exact helix (affine states in its frame) on a mesh with 50 intervals of 1e-9: the
+    interpolant's derivative there carries the states' round-off over h, 6.7e-7 (order 4) and
+    2.5e-6 (order 6) against the check's 1e-7 at tol = 1e-10, and the check used to fail the
+    exact states.  A node in the cluster 1e-12 off (a residual of ~1e-3) still fails."""
+    helix = Helix(alpha=0.8, radius=1.0, chi3=0.7, s3=0.9)
+    problem, (t, y, p) = clamped_helix(helix, nodes=11)
+    problem = problem.with_collocation_order(order)
+    cluster = 0.123 + 1e-9 * np.arange(51)
+    mesh = np.sort(np.concatenate([t, cluster]))
+    states = solution_from_states(problem, t, y, p)(mesh)  # the line through the exact states
+    assert solution_from_states(problem, mesh, states, p, tol=1e-10).converged
+    bad = states.copy()
+    bad[:, np.searchsorted(mesh, cluster[25])] += 1e-12
+    flagged = solution_from_states(problem, mesh, bad, p, tol=1e-10)
+    assert not flagged.converged and "ode_residual" in flagged.failure
+
+
 def test_failure_is_reported_with_advice():
     helix = Helix(alpha=0.6, radius=1.0, chi3=2 / 3, s3=1.2)
     problem, (t, y, p) = force_axis_problem(helix, "a", nodes=11)

@@ -35,6 +35,14 @@ DEFAULT_MAX_NODES = 20000
 CHECK_POINTS_PER_INTERVAL = 5
 #: The Gauss-Legendre rule on [-1, 1] (points, weights).
 _GAUSS_POINTS, _GAUSS_WEIGHTS = np.polynomial.legendre.leggauss(CHECK_POINTS_PER_INTERVAL)
+#: Units in the last place, of 1 + |y| at an interval's ends, that the interpolant's derivative
+#: inside an interval of width h carries per unit of 1 / h: the Hermite value terms weigh the
+#: end states by at most 30 u^2 (1 - u)^2 / h <= 1.875 / h each (quintic; cubic 1.5 / h), and the
+#: states are known to their round-off only.  An exact helix sampled on intervals of 1e-9 had
+#: ODE residuals of 0.6 (order 4) and 2.3 (order 6) ulps of its largest state per unit of 1 / h
+#: (:func:`check` subtracts this floor: on a mesh refined to intervals below ~1e-7 it is above
+#: CHECK_FACTOR x tol at tol = 1e-10).
+DERIVATIVE_ROUNDOFF_ULPS = 16
 #: A check passes when its measure is below CHECK_FACTOR x tol: solve_bvp controls an
 #: RMS residual per interval, the checks look at maxima on a finer grid.
 CHECK_FACTOR = 1e3
@@ -233,7 +241,7 @@ def check(solution: Solution, tol: float) -> dict[str, float]:
     problem = solution.problem
     y, dy = solution.check_grid_states_and_derivatives()
     f = problem.fun(solution.check_grid[0], y, solution.p)
-    ode = np.abs(dy - f) / (1.0 + np.abs(f))
+    ode = np.maximum(np.abs(dy - f) - _derivative_roundoff(solution.t, solution.y), 0.0) / (1.0 + np.abs(f))
     obs = solution.check_grid_observables()
     F2, FS = obs["F_squared"], obs["F_dot_S"]
     full = problem.full_parameters(solution.p)
@@ -249,6 +257,18 @@ def check(solution: Solution, tol: float) -> dict[str, float]:
         q = solution.check_grid_states()[layout.rows("q0", "q1", "q2", "q3")]
         out["tangent_norm_error"] = float(np.abs((q ** 2).sum(axis=0) - 1.0).max())
     return out
+
+
+def _derivative_roundoff(t: np.ndarray, y: np.ndarray) -> np.ndarray:
+    """The round-off of the interpolant's derivative on the check grid of the mesh ``t``
+    (:func:`check_grid_on`'s order) for node states ``y``: DERIVATIVE_ROUNDOFF_ULPS x eps x
+    (1 + |y|, the larger at the interval's two ends) / h inside each interval, 0 at the nodes
+    (where the derivative is the right-hand side itself)."""
+    size = 1.0 + np.maximum(np.abs(y[:, :-1]), np.abs(y[:, 1:]))
+    per_interval = DERIVATIVE_ROUNDOFF_ULPS * np.finfo(float).eps * size / np.diff(t)
+    floor = np.repeat(per_interval, CHECK_POINTS_PER_INTERVAL + 1, axis=1)
+    floor[:, ::CHECK_POINTS_PER_INTERVAL + 1] = 0.0
+    return np.concatenate([floor, np.zeros((y.shape[0], 1))], axis=1)
 
 
 _ADVICE = {
