@@ -111,7 +111,7 @@ def test_refinement_meets_solve_bvps_criterion_and_the_elliptic_solution():
     direct = solve(problem, guess, tol=tol, roundoff=True)
     assert direct.converged, direct.failure
     assert "round-off" in direct.message  # solved by Newton on the refined meshes, not solve_bvp
-    assert direct.t.size > coarse.size and np.max(direct.interval_residuals) <= tol
+    assert direct.t.size > coarse.size and np.max(direct.rms_residuals) <= tol
     theta0 = abs(direct(np.array([-0.5]))[problem.equations.layout.row("psi"), 0])
     assert elastica_load(theta0) == pytest.approx(load, rel=1e-7)
     reference = solve(problem, guess, tol=tol)  # solve_bvp's own loop

@@ -10,6 +10,7 @@ reported as not converged, with the check that failed and what to try.
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -98,8 +99,10 @@ class Solution:
     diagnostics: dict = field(default_factory=dict)
     converged: bool = True
     failure: str = ""
-    #: solve_bvp's RMS relative residual on each mesh interval (None for unsolved states)
-    interval_residuals: np.ndarray | None = None
+    #: solve_bvp's RMS relative residual on each mesh interval (None for unsolved states), or
+    #: the function that computes it when first asked for (:attr:`rms_residuals`): most
+    #: correctors on a frozen mesh are never asked
+    interval_residuals: np.ndarray | Callable[[], np.ndarray] | None = None
     #: states given in closed form (the problem's trivial solution), exact on their mesh
     closed_form: bool = False
     #: the continuous solution through (t, y, p), where the solver built it (else built here)
@@ -132,6 +135,14 @@ class Solution:
             self._interpolant = self.continuous
         else:
             self._interpolant = continuous_solution(self.problem, self.t, self.y, self.p, dydt)
+
+    @property
+    def rms_residuals(self) -> np.ndarray | None:
+        """The RMS relative collocation residual on each mesh interval (None for unsolved
+        states), computed on first use where the solver left the function that does."""
+        if callable(self.interval_residuals):
+            self.interval_residuals = self.interval_residuals()
+        return self.interval_residuals
 
     # -- evaluation ------------------------------------------------------------
     def __call__(self, t: np.ndarray) -> np.ndarray:
@@ -436,8 +447,8 @@ def _solve_on_mesh(problem: BoundaryValueProblem, t: np.ndarray, y: np.ndarray, 
         t, y, p = mesh, interpolated(result, mesh), result.p
     message = (f"Newton to round-off in {rounds} round(s) of solve_bvp's refinement, {result.iterations} "
                f"iterations and {result.factorizations} factorisations in the last")
-    solution = Solution(problem, t, result.y, result.p, 0, message, rounds, interval_residuals=result.rms_residuals,
-                        continuous=result.continuous)
+    solution = Solution(problem, t, result.y, result.p, 0, message, rounds,
+                        interval_residuals=lambda: result.rms_residuals, continuous=result.continuous)
     solution.diagnostics = check(solution, tol)
     return None if _verdict(solution.diagnostics, tol) or not solution.converged else solution
 

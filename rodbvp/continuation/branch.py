@@ -149,7 +149,7 @@ class BranchWriter(Observer):
     def point(self, branch, point, row: dict) -> None:
         problem = point.solution.problem
         self.write(row, point.solution.t, point.solution.y, point.solution.p, problem.parameter_names,
-                   problem.unknowns, problem.equations.layout.names, point.solution.interval_residuals)
+                   problem.unknowns, problem.equations.layout.names, point.solution.rms_residuals)
 
     def special(self, branch, special, row: dict) -> None:
         self.mark(row)

@@ -52,7 +52,7 @@ def coarsened_mesh(solution: Solution, tol: float, base_nodes: int) -> np.ndarra
     ``base_nodes``.
     """
     t = solution.t
-    residuals = solution.interval_residuals
+    residuals = solution.rms_residuals
     if residuals is None or t.size <= base_nodes:
         return t
     gain = 2.0 ** RESIDUAL_ORDERS[solution.problem.collocation_order]
