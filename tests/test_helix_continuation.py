@@ -11,7 +11,7 @@ import numpy as np
 import pytest
 
 from rodbvp.bvp.critical import CriticalLocationError, critical_points_along, locate_critical, trivial_linearization
-from rodbvp.bvp.locate import CONFIRM_RATIO, double_root, root_on, vanishing
+from rodbvp.bvp.locate import CONFIRM_RATIO, chebyshev_roots, double_root, root_on, vanishing
 from rodbvp.bvp.solve import Solution, solution_from_states, solve
 from rodbvp.continuation import (
     Continuation,
@@ -219,6 +219,7 @@ class _FakeSegment:
     (a flipped orientation, a crossing to another branch), or with a genuine zero."""
 
     length = 1.0
+    exact_ends = False
 
     def __init__(self, genuine):
         self.genuine = genuine
@@ -288,6 +289,32 @@ def test_double_root_touches_or_crosses(measure, expected):
         assert found is None
         return
     np.testing.assert_allclose(found[0], expected, atol=1e-12)
+
+
+@pytest.mark.parametrize("root", [0.3, 0.0004, 0.9997])
+def test_chebyshev_roots_with_known_ends_take_two_evaluations_fewer(root):
+    """A measure known at the interval's ends (the segment's end points where they are its
+    correctors) is sampled at the Chebyshev-Lobatto points, ends included: the same root as the
+    Chebyshev points give, to 1e-12 (against the closed form of sin(x - root) e^(x/2)), with
+    two new evaluations fewer.  A root within CHEBYSHEV_GUARD of an end
+    falls back to the Chebyshev points, which keep their distance from it."""
+    def counted(known):
+        calls = []
+        def measure(x):
+            if not (known and x in (0.0, 1.0)):
+                calls.append(x)
+            return np.sin(x - root) * np.exp(0.5 * x)
+        return measure, calls
+    plain, plain_calls = counted(False)
+    lobatto, lobatto_calls = counted(True)
+    roots, _, _ = chebyshev_roots(plain, 0.0, 1.0, 10)
+    ended, nodes, _ = chebyshev_roots(lobatto, 0.0, 1.0, 10, known_ends=True)
+    np.testing.assert_allclose(roots, [root], atol=1e-12)
+    np.testing.assert_allclose(ended, [root], atol=1e-12)
+    if 0.001 < root < 0.999:
+        assert len(lobatto_calls) == len(plain_calls) - 2 and {0.0, 1.0} <= set(nodes)
+    else:
+        assert len(lobatto_calls) == 9 + len(plain_calls) and 0.0 < nodes.min() and nodes.max() < 1.0
 
 
 def test_locate_critical_explains_a_bracket_without_a_critical_point():

@@ -155,8 +155,8 @@ def gap_dimension(singular_values: np.ndarray, largest: int = 3) -> int:
     return dimension
 
 
-def chebyshev_roots(measure: Callable[[float], float], a: float, b: float, degree: int, derivative: int = 0
-                    ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+def chebyshev_roots(measure: Callable[[float], float], a: float, b: float, degree: int, derivative: int = 0,
+                    known_ends: bool = False) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """The roots in [a, b] of the interpolant of ``measure`` (or of its ``derivative``-th
     derivative: a double root, where the measure touches zero without changing sign, is a root
     of the first) at the ``degree`` + 1 Chebyshev points of an interval around them, and those
@@ -174,6 +174,11 @@ def chebyshev_roots(measure: Callable[[float], float], a: float, b: float, degre
     a narrow interval come near the root, where the measure's noise grows); the fit with the
     smallest shift is returned.  Should a point fall within CHEBYSHEV_GUARD of the
     interval of a root, the points of the next degree are used.
+
+    With ``known_ends`` the measure at a and b costs nothing (it is known there, free of noise)
+    and the first fit is on the Chebyshev-Lobatto points of the degree, a and b among them:
+    degree - 1 evaluations instead of degree + 1, with the same geometric convergence; should a
+    root fall within CHEBYSHEV_GUARD of one of them, the Chebyshev points are laid as above.
     """
     lower, upper = a, b
     best = None
@@ -182,7 +187,8 @@ def chebyshev_roots(measure: Callable[[float], float], a: float, b: float, degre
         # points (an even degree) has its middle point, in the measure's noise: zooms use an
         # odd degree, whose points straddle the centre
         order = degree if zoom == 0 or degree % 2 else degree + 1
-        roots, nodes, values, shift = _chebyshev_fit(measure, lower, upper, order, derivative)
+        roots, nodes, values, shift = _chebyshev_fit(measure, lower, upper, order, derivative,
+                                                     known_ends and zoom == 0)
         if best is not None and shift >= best[3]:
             break  # a narrower interval brings the points nearer the root's noise: no gain
         best = (roots, nodes, values, shift)
@@ -219,12 +225,26 @@ def double_root(measure: Callable[[float], float], a: float, b: float, degree: i
     return (np.array([left.max(), right.min()]), nodes) if left.size and right.size else None
 
 
-def _chebyshev_fit(measure, a: float, b: float, degree: int, derivative: int = 0):
+def _chebyshev_points(a: float, b: float, order: int, lobatto: bool) -> np.ndarray:
+    """The order + 1 Chebyshev points of [a, b] (the roots of T_{order+1}), or with ``lobatto``
+    its Chebyshev-Lobatto points (the extrema of T_order, a and b among them)."""
+    k = np.arange(order + 1)
+    angles = np.pi * k / order if lobatto else np.pi * (2 * k + 1) / (2 * (order + 1))
+    points = 0.5 * (a + b) + 0.5 * (b - a) * np.cos(angles)
+    if lobatto:
+        points[0], points[-1] = b, a  # exactly the ends, where the measure is known
+    return points
+
+
+def _chebyshev_fit(measure, a: float, b: float, degree: int, derivative: int = 0, lobatto: bool = False):
     """(roots in [a, b] of the interpolant's ``derivative``-th derivative, nodes, values, how far
-    the root moves when two degrees are dropped)."""
-    for order in (degree, degree + 1):
-        k = np.arange(order + 1)
-        nodes = 0.5 * (a + b) + 0.5 * (b - a) * np.cos(np.pi * (2 * k + 1) / (2 * (order + 1)))
+    the root moves when two degrees are dropped); first on the Chebyshev-Lobatto points with
+    ``lobatto`` (:func:`chebyshev_roots`)."""
+    layouts = [(degree, False), (degree + 1, False)]
+    if lobatto:
+        layouts.insert(0, (degree, True))
+    for order, ends in layouts:
+        nodes = _chebyshev_points(a, b, order, ends)
         try:
             values = np.array([measure(x) for x in nodes])
         except (RuntimeError, ValueError) as error:

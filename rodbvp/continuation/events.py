@@ -140,7 +140,7 @@ class BranchPoint:
             # sigma_min has kinks where two singular values cross (near-double kernels)
             scale = previous.log_determinant
             roots, nodes, _ = chebyshev_roots(lambda delta: segment.at(delta).determinant(scale), 0.0,
-                                              segment.length, BP_DEGREE)
+                                              segment.length, BP_DEGREE, known_ends=segment.exact_ends)
         except (LocationError, RuntimeError) as error:
             return [_bracketed(self.kind, previous, new, error)]
         if roots.size == 0:

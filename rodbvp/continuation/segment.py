@@ -79,6 +79,18 @@ class Segment:
                     self._mesh = refined.t
         return self._mesh
 
+    @property
+    def exact_ends(self) -> bool:
+        """Whether the two end points are the segment's correctors at delta = 0 and delta =
+        length, test functions included: both on the frozen mesh (Newton to round-off there
+        gives the same states) and of constant coefficients (their shooting matrices are
+        exponentials, exact whatever the variational steps; the accepted points' fewer
+        detection steps would otherwise differ from the correctors').  Then :meth:`at` returns
+        them there, and a locator may use them as samples for free."""
+        mesh = self.mesh()
+        return all(np.array_equal(pt.solution.t, mesh) and pt.linearization is not None
+                   and pt.linearization.constant_coefficients for pt in (self.origin, self.end))
+
     def _end_derivatives(self) -> tuple[np.ndarray, np.ndarray]:
         """d u / d delta at the two ends: the tangents, scaled so that d(t0 . v)/d delta = 1."""
         weights = self.scales.weights
@@ -114,6 +126,8 @@ class Segment:
         """The analysed point at arclength ``delta`` (test functions only, no variational
         solution); RuntimeError when its corrector fails."""
         delta = float(delta)
+        if delta == self.length and self.exact_ends:
+            return self.end
         if delta not in self._cache:
             s = self.settings
             solution = correct(self.extended, self.origin, self.origin.tangent, delta, self.scales,

@@ -55,6 +55,7 @@ forward by Omega s = +-Omega L / 2 before evaluating them.
 from __future__ import annotations
 
 from dataclasses import dataclass, replace
+from functools import cached_property
 
 import numpy as np
 
@@ -157,9 +158,10 @@ class StateLayout:
                 out[i] = y[self.names.index(name)]
         return out
 
-    @property
+    @cached_property
     def material(self) -> StateLayout:
-        """The material-frame layout with the same reconstruction blocks (the rod as it is)."""
+        """The material-frame layout with the same reconstruction blocks (the rod as it is;
+        made once: every table row asks for it, for each of the layout's measures)."""
         return replace(self, twist_free=False, frame_rate=0.0, helical_rate=0.0)
 
     def material_states(self, y: np.ndarray, s: np.ndarray | None = None) -> tuple[StateLayout, np.ndarray]:
