@@ -53,7 +53,9 @@ MINIMUM_SAMPLES = 7
 #: from the root, tau is analytic in delta there, and degree 10 put every helix branch point
 #: measured (families I and III of problem (a), clamped helices at alpha = pi/4 and pi/64) within
 #: 2e-10 of the linearised problem's (degree 6: 5e-9, 8: 6e-10, 12: no better); the stored point
-#: is the same interpolant of the correctors' states, at the root.
+#: is the same interpolant of the correctors' states, at the root.  Where the segment's end points
+#: are its own correctors (:attr:`~rodbvp.continuation.segment.Segment.exact_ends`: straight rods,
+#: helices in their frame) they are two of the points (Chebyshev-Lobatto): 9 correctors, not 11.
 BP_DEGREE = 10
 
 
