@@ -98,12 +98,13 @@ def locate_critical(linearization_at: Callable[[float], Linearization], lower: f
     def at(x: float) -> Linearization:
         try:
             lin = linearization_at(x)
+            sigma = lin.singular_values  # its SVD, which may fail too
         except (np.linalg.LinAlgError, ValueError, FloatingPointError) as error:
             raise CriticalLocationError(
                 f"the linearised problem cannot be evaluated at {x:.12g} ({error}): the family is "
                 "singular or undefined there (e.g. the force vanishes, so the force axis is undefined); "
                 f"move the bracket [{lower:.12g}, {upper:.12g}] away from it") from None
-        if not np.isfinite(lin.singular_values).all():
+        if not np.isfinite(sigma).all():
             raise CriticalLocationError(f"the linearised problem at {x:.12g} is not finite; move the bracket "
                                         f"[{lower:.12g}, {upper:.12g}] away from it")
         return lin
@@ -202,7 +203,9 @@ def critical_points_along(problem: BoundaryValueProblem, parameter: str, values:
     lins: list[Linearization | None] = []
     for value in values:
         try:
-            lins.append(scan(value))
+            lin = scan(value)
+            lin.singular_values  # its SVD, which may fail too
+            lins.append(lin)
         except (ValueError, np.linalg.LinAlgError):
             lins.append(None)
     found: list[CriticalPoint] = []

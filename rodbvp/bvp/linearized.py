@@ -36,6 +36,7 @@ twists, the test functions of continuation and branch switching.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import cached_property
 
 import numpy as np
 from numba import njit
@@ -212,11 +213,10 @@ def check_steps(steps: int) -> None:
 
 @dataclass(frozen=True)
 class Linearization:
-    """The shooting matrix of the linearised BVP and its SVD."""
+    """The shooting matrix of the linearised BVP and its SVD (computed when first asked for: a
+    continuation analyses the matrix in its branch's scaled coordinates instead)."""
 
     matrix: np.ndarray
-    singular_values: np.ndarray
-    right_vectors: np.ndarray  # rows: right singular vectors, smallest last
     n_states: int
     #: Mesh t of the variational solution and X(t) (len(t), n, n + k), when recorded.
     t: np.ndarray | None = None
@@ -236,6 +236,21 @@ class Linearization:
     #: on every mesh the collocation solution is that state itself, and its discretisation
     #: error is round-off.
     constant_coefficients: bool = False
+
+    @cached_property
+    def _svd(self) -> tuple[np.ndarray, np.ndarray]:
+        _, sigma, vt = np.linalg.svd(self.matrix)
+        return sigma, vt
+
+    @property
+    def singular_values(self) -> np.ndarray:
+        """The shooting matrix's singular values, largest first."""
+        return self._svd[0]
+
+    @property
+    def right_vectors(self) -> np.ndarray:
+        """Its right singular vectors (rows), the smallest singular value's last."""
+        return self._svd[1]
 
     @property
     def recorded(self) -> bool:
@@ -351,11 +366,10 @@ def linearize(solution: Solution, steps: int = DEFAULT_STEPS, record: bool = Fal
                          "equations are singular on it, e.g. |F| = 0 in the cylindrical formulation, where "
                          "the force axis is undefined)")
     truncation = np.abs(jb) @ np.abs(correction)
-    _, sigma, vt = np.linalg.svd(matrix)
     exact = constant is not None
     if record:
-        return Linearization(matrix, sigma, vt, n, t, history, truncation, propagator, exact)
-    return Linearization(matrix, sigma, vt, n, truncation=truncation, constant_coefficients=exact)
+        return Linearization(matrix, n, t, history, truncation, propagator, exact)
+    return Linearization(matrix, n, truncation=truncation, constant_coefficients=exact)
 
 
 def constant_jacobians(solution: Solution) -> tuple[np.ndarray, np.ndarray, float] | None:
