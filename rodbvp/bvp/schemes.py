@@ -102,6 +102,12 @@ MIRK6_STAGE_GROUPS = _stage_groups(MIRK6_X)
 RESIDUAL_ORDERS = {4: 3, 6: 5}
 
 
+def halving_growth(collocation_order: int) -> float:
+    """The factor by which the residual grows where a mesh interval doubles, 2^RESIDUAL_ORDERS
+    (the coarsening of a mesh and the error estimate's coarse solve read it)."""
+    return 2.0 ** RESIDUAL_ORDERS[collocation_order]
+
+
 @njit(cache=True, error_model="numpy")
 def _midpoint_states(y, f, h):
     """y_i+1/2 = (y_i + y_i+1) / 2 - h_i (f_i+1 - f_i) / 8 (n, m - 1)."""

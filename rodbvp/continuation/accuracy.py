@@ -49,7 +49,7 @@ import numpy as np
 
 from rodbvp.bvp.collocation import newton_on_mesh
 from rodbvp.bvp.problem import DEFAULT_COLLOCATION_ORDER
-from rodbvp.bvp.schemes import RESIDUAL_ORDERS
+from rodbvp.bvp.schemes import RESIDUAL_ORDERS, halving_growth
 from rodbvp.bvp.solve import Solution, solve
 from rodbvp.continuation.arclength import ArclengthProblem, point_vector
 from rodbvp.continuation.points import BranchScales
@@ -93,7 +93,7 @@ def error_estimate(problem: ArclengthProblem, solution: Solution, scales: Branch
     if coarse.singular or not coarse.at_roundoff:
         # the checked solve, whose fallback is solve_bvp's damped Newton (a failure there is no
         # estimate); rare: it retries this Newton first
-        coarse = solve(problem, guess, tol=tol * 2 ** RESIDUAL_ORDERS[problem.collocation_order], fixed_mesh=True,
+        coarse = solve(problem, guess, tol=tol * halving_growth(problem.collocation_order), fixed_mesh=True,
                        roundoff=True)
         if not coarse.converged:
             return np.inf

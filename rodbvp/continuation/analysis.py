@@ -106,9 +106,12 @@ def analyse(solution: Solution, scales: BranchScales, variational_steps: int,
                  linearization=lin)
 
 
-def null_space(point: Point, scales: BranchScales, dimension: int) -> np.ndarray:
+def null_space(point: Point, scales: BranchScales, dimension: int | None = None) -> np.ndarray:
     """The ``dimension`` + 1 right singular vectors of the scaled shooting matrix with the
     smallest singular values (columns): at a BP of kernel dimension k they span the branch
-    tangent and the k bifurcation directions."""
-    _, _, vt = np.linalg.svd(point.linearization.matrix / scales.weights)
+    tangent and the k bifurcation directions.  Without ``dimension``, the point's own
+    :func:`kernel_dimension` (at least 1), from the same SVD."""
+    _, sigma, vt = np.linalg.svd(point.linearization.matrix / scales.weights)
+    if dimension is None:
+        dimension = max(kernel_dimension(point.linearization, scales, sigma), 1)
     return vt[-(1 + dimension):].T

@@ -471,7 +471,7 @@ class Continuation:
             # O(ds) of the plane the BP's kernel spans (the parent's tangent and the bifurcation
             # direction), a corrector that jumped to another branch far off it (a higher buckling
             # mode of the pinned elastica, at ds = 20 from the first BP)
-            kernel = null_space(current, scales, max(kernel_dimension(current.linearization, scales), 1))
+            kernel = null_space(current, scales)
             offset = step_offset(current, new, kernel, ds, scales)
             if offset > np.tan(s.max_turn):
                 return None, (f"the first step landed {offset:.3g} ds off the plane of the BP's kernel (> "

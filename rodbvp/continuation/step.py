@@ -25,7 +25,7 @@ import numpy as np
 from scipy.optimize import root_scalar
 
 from rodbvp.bvp.problem import T_END, T_START, BoundaryValueProblem, TrivialState
-from rodbvp.bvp.schemes import RESIDUAL_ORDERS
+from rodbvp.bvp.schemes import halving_growth
 from rodbvp.bvp.solve import Solution, solution_from_states, solve
 from rodbvp.continuation.arclength import ArclengthProblem, point_vector
 from rodbvp.continuation.points import BranchScales, Point
@@ -55,7 +55,7 @@ def coarsened_mesh(solution: Solution, tol: float, base_nodes: int) -> np.ndarra
     residuals = solution.rms_residuals
     if residuals is None or t.size <= base_nodes:
         return t
-    gain = 2.0 ** RESIDUAL_ORDERS[solution.problem.collocation_order]
+    gain = halving_growth(solution.problem.collocation_order)
     room = residuals * gain < COARSENING_SAFETY * tol
     keep = np.ones(t.size, dtype=bool)
     mergeable = np.flatnonzero(room[:-1] & room[1:]) + 1  # interior nodes between two roomy intervals
