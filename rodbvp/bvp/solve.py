@@ -68,13 +68,19 @@ def check_grid_on(t: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     nodes at every (CHECK_POINTS_PER_INTERVAL + 1)-th place, with weight 0)."""
     t = np.asarray(t, dtype=float)
     half = 0.5 * np.diff(t)[:, None]
-    stride = CHECK_POINTS_PER_INTERVAL + 1
-    grid = np.empty((t.size - 1, stride))
-    weights = np.zeros((t.size - 1, stride))
-    grid[:, 0] = t[:-1]
-    grid[:, 1:] = 0.5 * (t[:-1] + t[1:])[:, None] + half * _GAUSS_POINTS
-    weights[:, 1:] = half * _GAUSS_WEIGHTS
-    return np.append(grid.ravel(), t[-1]), np.append(weights.ravel(), 0.0)
+    grid = _on_check_grid(0.5 * (t[:-1] + t[1:])[:, None] + half * _GAUSS_POINTS)
+    grid[::CHECK_POINTS_PER_INTERVAL + 1] = t
+    return grid, _on_check_grid(half * _GAUSS_WEIGHTS)
+
+
+def _on_check_grid(inner: np.ndarray) -> np.ndarray:
+    """Values at the interior points of every interval (..., intervals, CHECK_POINTS_PER_INTERVAL,
+    or 1 for one value per interval) laid out in the order of the check grid
+    (:func:`check_grid_on`), with 0 at the nodes."""
+    *lead, intervals, _ = inner.shape
+    out = np.zeros((*lead, intervals, CHECK_POINTS_PER_INTERVAL + 1))
+    out[..., 1:] = inner
+    return np.concatenate([out.reshape(*lead, -1), np.zeros((*lead, 1))], axis=-1)
 
 
 class ConvergenceError(RuntimeError):
@@ -277,9 +283,7 @@ def _derivative_roundoff(t: np.ndarray, y: np.ndarray) -> np.ndarray:
     (where the derivative is the right-hand side itself)."""
     size = 1.0 + np.maximum(np.abs(y[:, :-1]), np.abs(y[:, 1:]))
     per_interval = DERIVATIVE_ROUNDOFF_ULPS * np.finfo(float).eps * size / np.diff(t)
-    floor = np.repeat(per_interval, CHECK_POINTS_PER_INTERVAL + 1, axis=1)
-    floor[:, ::CHECK_POINTS_PER_INTERVAL + 1] = 0.0
-    return np.concatenate([floor, np.zeros((y.shape[0], 1))], axis=1)
+    return _on_check_grid(per_interval[:, :, None])
 
 
 _ADVICE = {
