@@ -349,8 +349,11 @@ def run_rodbvp_elastica(runs: dict[str, Run], accuracy: dict, max_steps: int = 2
     start = time.perf_counter()
     problem, guess = elastica_pinned(0.0, nodes=101)
     problem = problem.with_collocation_order(order)
-    straight = ContinuationSettings(ds=1.0, ds_max=5.0, max_steps=max_steps, bounds=(-1.0, 100.0),
-                                    stay_on_trivial=trivial, **accuracy)
+    # the straight rod's steps as long in P as AUTO's (DS = 1, DSMAX = 5): there nu = -P moves
+    # with P, so a step ds of rodbvp's arclength in u = (y(-L/2), nu, P) moves P by ds / sqrt(2)
+    # (AUTO's parameters P, rot, zend: only P moves)
+    straight = ContinuationSettings(ds=np.sqrt(2.0), ds_max=5.0 * np.sqrt(2.0), max_steps=max_steps,
+                                    bounds=(-1.0, 100.0), stay_on_trivial=trivial, **accuracy)
     buckled = ContinuationSettings(ds=1.0, ds_max=3.0, max_steps=max_steps, bounds=(0.0, ELASTICA_END), **accuracy)
     _run_rodbvp(runs, start, Continuation(problem, "P", straight), guess, buckled, "end_z")
 
