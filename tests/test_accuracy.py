@@ -9,6 +9,7 @@ import pytest
 from rodbvp.continuation import Continuation, ContinuationSettings
 from rodbvp.continuation.accuracy import TIGHTEST_TOL, coarse_mesh, error_estimate
 from rodbvp.continuation.arclength import ArclengthProblem
+from rodbvp.continuation.step import EXACT_STATE_NODES
 from rodbvp.problems.straight_rod import elastica_load, elastica_pinned
 
 #: The pinned elastica's ends touch at this load on its first buckled branch (elliptic
@@ -130,14 +131,19 @@ def test_a_branch_switched_from_a_coarse_mesh_refines_at_its_first_step(nodes):
     its bound with every point within the accuracy of the elliptic solution, its first step at
     the ds asked for (with the mesh growth of later steps, at most twofold, it was halved eleven
     times at 5 nodes, and at 3 nodes the branch ended at ds_min), and it takes as many steps
-    as the branch switched from a mesh of 101 nodes."""
+    as the branch switched from a mesh of 101 nodes.  Past its start the straight rod is carried
+    on three nodes whatever its start's mesh (step_mesh), and the branch switched off its BP starts
+    from the start's mesh."""
     accuracy = 1e-8
     buckled = dict(ds=1.0, ds_max=3.0, max_steps=40, bounds=(0.0, 30.0))
     straight, branch = _switched_from_straight(nodes, accuracy, **buckled)
-    assert {point.solution.t.size for point in straight.points} == {nodes}
+    assert straight.points[0].solution.t.size == nodes
+    assert {point.solution.t.size for point in straight.points[1:]} == {EXACT_STATE_NODES}
     assert branch.stop.name == "BOUND" and not branch.warnings
+    assert branch.points[1].solution.t.size >= nodes
     straight_101, reference = _switched_from_straight(101, accuracy, **buckled)
-    assert {point.solution.t.size for point in straight_101.points} == {101}
+    assert {point.solution.t.size for point in straight_101.points[1:]} == {EXACT_STATE_NODES}
+    assert reference.points[1].solution.t.size >= 101
     assert branch.points[1].ds == 1.0 and len(branch.points) <= len(reference.points) + 1
     frame = branch.frame
     rows = frame[frame["value"] > np.pi ** 2 + 1e-6]

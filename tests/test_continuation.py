@@ -22,7 +22,7 @@ from rodbvp.continuation.analysis import null_space
 from rodbvp.continuation.arclength import ArclengthProblem
 from rodbvp.continuation.events import BP_DEGREE
 from rodbvp.continuation.points import BranchScales
-from rodbvp.continuation.step import TRIVIAL_MESSAGE, correct, trivial_corrector
+from rodbvp.continuation.step import EXACT_STATE_NODES, TRIVIAL_MESSAGE, correct, step_mesh, trivial_corrector
 from rodbvp.problems.helix_problems import twisted_ring
 from rodbvp.problems.straight_rod import clamped_strip, elastica_load, elastica_pinned, greenhill
 from rodbvp.runs.runner import ConfigError, run_config
@@ -378,3 +378,31 @@ def test_the_trivial_corrector_keeps_to_its_step():
     direction = mode / np.linalg.norm(mode) + 1e-3 * origin.tangent
     direction /= np.linalg.norm(direction)
     assert trivial_corrector(engine.extended, origin, direction, 0.1, scales, 1e-8, origin.solution.t) is None
+
+
+def test_a_symmetric_state_is_carried_on_three_nodes_and_a_switch_starts_from_the_base_mesh():
+    """The straight elastica (constant Jacobians, affine states) is exact on any mesh: past its
+    start on 41 nodes it is carried on EXACT_STATE_NODES, its BPs are Euler's n^2 pi^2 there (the
+    test functions are matrix exponentials), and its second BP lies on three nodes.  The branch
+    switched there starts from the start's 41 uniform nodes and follows the second buckling mode,
+    sqrt(P) L = 4 K(sin(theta0 / 2)) (elliptic integrals)."""
+    problem, guess = elastica_pinned(0.0, nodes=41)
+    engine = Continuation(problem, "P", ContinuationSettings(ds=2.0, ds_max=5.0, max_steps=40, bounds=(-1.0, 45.0)))
+    straight = engine.run(engine.start_point(guess))
+    assert straight.points[0].solution.t.size == 41
+    assert {point.solution.t.size for point in straight.points[1:]} == {EXACT_STATE_NODES}
+    bps = straight.of_type("BP")
+    assert np.allclose([bp.parameter for bp in bps], np.pi ** 2 * np.array([1.0, 4.0]), rtol=1e-12, atol=0)
+    second = bps[1]
+    assert second.solution.t.size == EXACT_STATE_NODES
+    tol = engine.settings.tol
+    assert step_mesh(second, tol, straight.scales.base_nodes).size == EXACT_STATE_NODES
+    assert np.array_equal(step_mesh(second, tol, straight.scales.base_nodes, bounded_growth=False),
+                          np.linspace(-0.5, 0.5, 41))
+    engine.settings = ContinuationSettings(ds=1.0, ds_max=3.0, max_steps=12, bounds=(0.0, 60.0))
+    branch = engine.switch(straight, second, senses=(1.0,))[0]
+    assert branch.scales.base_nodes == 41 and not branch.warnings
+    frame = branch.frame.iloc[1:]
+    rotation = np.abs(frame["end_rotation"].to_numpy())
+    second_mode = (4 * ellipk(np.sin(rotation / 2) ** 2)) ** 2
+    assert rotation.min() > 0.01 and np.allclose(frame["value"], second_mode, rtol=1e-7, atol=0)

@@ -188,7 +188,10 @@ class Continuation:
         if parent is None:
             scales, reference = BranchScales.of(start), None
         else:
-            scales, reference = replace(parent.scales, base_nodes=start.t.size), parent.reference
+            # a BP of a symmetric state lies on its few nodes (step_mesh): the switched branch
+            # keeps at least the parent's base mesh
+            base = max(start.t.size, parent.scales.base_nodes)
+            scales, reference = replace(parent.scales, base_nodes=base), parent.reference
         branch = Branch(next(self.ids) if branch_id is None else branch_id, self.parameter, scales, origin=origin,
                         reference=reference)
         first = self.analyse(start, initial_tangent if initial_tangent is not None else

@@ -38,6 +38,13 @@ from rodbvp.continuation.points import BranchScales, Point
 MESH_GROWTH_LIMIT = 2
 #: The fraction of the tolerance the coarsened residual may reach.
 COARSENING_SAFETY = 0.5
+#: Nodes of the mesh that carries a state exact on every mesh (:func:`step_mesh`): its two
+#: ends and the middle.  One interval would do for the equations; three nodes is the smallest
+#: mesh the test suite starts the straight elastica from and switches off it
+#: (tests/test_accuracy.py).  On the straight elastica's branch the correctors, their checks
+#: and the segments' correctors at the BPs cost a third less than on the start's 101 nodes
+#: (benchmarks/bench_auto.py: 73 against 58-60 ms for P 0 -> 100).
+EXACT_STATE_NODES = 3
 
 
 def coarsened_mesh(solution: Solution, tol: float, base_nodes: int) -> np.ndarray:
@@ -64,6 +71,38 @@ def coarsened_mesh(solution: Solution, tol: float, base_nodes: int) -> np.ndarra
     mergeable = mergeable[(mergeable - run_start) % 2 == 0]
     keep[mergeable[:t.size - base_nodes]] = False
     return t[keep]
+
+
+def exact_state_mesh(t: np.ndarray) -> np.ndarray:
+    """The mesh a state exact on every mesh is carried on: EXACT_STATE_NODES nodes of t, its ends
+    and its middle node."""
+    if t.size <= EXACT_STATE_NODES:
+        return t
+    return t[np.linspace(0, t.size - 1, EXACT_STATE_NODES).round().astype(int)]
+
+
+def step_mesh(origin: Point, tol: float, base_nodes: int, bounded_growth: bool = True) -> np.ndarray:
+    """The mesh a step from ``origin`` is predicted on.
+
+    * A symmetric state -- constant Jacobians and an affine interpolant
+      (:attr:`~rodbvp.bvp.linearized.Linearization.constant_coefficients`: the straight rod, the
+      helix in its frame) -- solves the collocation equations exactly on any mesh, and its
+      branch stays such a state up to its branch points, where the step continues along it:
+      :func:`exact_state_mesh`.  Its test functions come from the matrix exponential,
+      independent of the mesh.
+    * Otherwise the origin's mesh, coarsened where the residual leaves room
+      (:func:`coarsened_mesh`, never below ``base_nodes``).
+    * The first step of a switched branch (not ``bounded_growth``) starts on at least
+      ``base_nodes`` uniform nodes, as it did from the symmetric state's own mesh before that
+      was cut to three nodes: its predictor carries the bifurcation mode, of which three nodes
+      keep three samples.
+    """
+    exact = origin.linearization is not None and origin.linearization.constant_coefficients
+    t = origin.solution.t
+    mesh = exact_state_mesh(t) if exact and bounded_growth else coarsened_mesh(origin.solution, tol, base_nodes)
+    if not bounded_growth and mesh.size < base_nodes:
+        mesh = np.linspace(t[0], t[-1], base_nodes)
+    return mesh
 
 
 def predict(point: Point, direction: np.ndarray, ds: float, scales: BranchScales,
@@ -100,10 +139,9 @@ def correct(extended: BoundaryValueProblem, origin: Point, direction: np.ndarray
     solved to round-off.
 
     Without a ``guess`` the predictor of :func:`predict` (quadratic through ``previous`` when
-    given) on the origin's mesh, coarsened where the residual leaves room, which may grow by
-    MESH_GROWTH_LIMIT (without ``bounded_growth`` up to ``max_nodes``: the first step of a
-    switched branch, whose predictor carries a mode the parent branch's mesh was never refined
-    for); with one (t, y, p) the collocation equations are solved on its mesh as it is (the
+    given) on the mesh of :func:`step_mesh`, which may grow by MESH_GROWTH_LIMIT (without
+    ``bounded_growth`` up to ``max_nodes``: the first step of a switched branch, whose predictor
+    carries a mode the parent branch's mesh was never refined for); with one (t, y, p) the collocation equations are solved on its mesh as it is (the
     fixed-mesh correctors of special-point location).  With ``trivial`` (a branch held to the
     trivial branch) the :func:`trivial_corrector` on that mesh, where it has one.
     """
@@ -114,8 +152,8 @@ def correct(extended: BoundaryValueProblem, origin: Point, direction: np.ndarray
         if exact is not None:
             return exact
     if guess is None:
-        mesh = coarsened_mesh(origin.solution, tol, scales.base_nodes)
-        guess = predict(origin, direction, ds, scales, mesh, previous)
+        guess = predict(origin, direction, ds, scales, step_mesh(origin, tol, scales.base_nodes, bounded_growth),
+                        previous)
     problem = ArclengthProblem(extended, origin.u, scales.weights * direction, ds)
     nodes = min(max_nodes, MESH_GROWTH_LIMIT * guess[0].size) if bounded_growth else max_nodes
     solution = solve(problem, guess, tol=tol, max_nodes=nodes, fixed_mesh=fixed, roundoff=True)
