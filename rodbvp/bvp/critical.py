@@ -41,7 +41,8 @@ LOCATION_RTOL = 1e-12
 #: Samples of sigma_min that bracket a minimum before Brent's minimiser refines it.
 BRACKET_SAMPLES = 9
 #: Degree of the Chebyshev interpolant of det M whose derivative's root is a double root (the
-#: continuation's BP_DEGREE; the linearised determinant is analytic in the parameter).
+#: linearised determinant is analytic in the parameter; two degrees above the continuation's
+#: BP_DEGREE, since a derivative's root is less well determined than a simple one's).
 DOUBLE_ROOT_DEGREE = 10
 #: Mesh of the trivial solutions linearised by :func:`critical_points_along` (they are exact on
 #: any mesh in the layouts that fit their symmetry; the linearisation has its own fine grid).

@@ -50,13 +50,17 @@ MINIMUM_SAMPLES = 7
 #: (measured: e ~ 2e-16 to 1e-15 in tau x delta on helices, while the slope of tau is 0.2 at
 #: alpha = pi/4 and 1e-4 at alpha = pi/64, where tau ~ kappa0^2): no root finder that closes in
 #: on the root can beat that noise.  The Chebyshev points of the segment keep their distance
-#: from the root, tau is analytic in delta there, and degree 10 put every helix branch point
-#: measured (families I and III of problem (a), clamped helices at alpha = pi/4 and pi/64) within
-#: 2e-10 of the linearised problem's (degree 6: 5e-9, 8: 6e-10, 12: no better); the stored point
-#: is the same interpolant of the correctors' states, at the root.  Where the segment's end points
-#: are its own correctors (:attr:`~rodbvp.continuation.segment.Segment.exact_ends`: straight rods,
-#: helices in their frame) they are two of the points (Chebyshev-Lobatto): 9 correctors, not 11.
-BP_DEGREE = 10
+#: from the root and tau is analytic in delta there.  With the correctors at round-off, the
+#: critical-twist table (benchmarks/bench_table.py, 130 critical twists) came out within 1.1e-12,
+#: 7.6e-12 and 1.3e-12 of the linearised problem's at degrees 6, 8 and 10; degree 8 moved the 90
+#: helix BPs of ``rodbvp plots`` by at most 1.4e-12 from degree 10's, and the BPs of the straight
+#: elastica and the anisotropic Greenhill rod (benchmarks/bench_auto.py) by nothing visible at
+#: their accuracy (9e-16 and 1.8e-10), in 32 segment correctors against 40 and 20 against 24.
+#: Degree 6 would need a zoom on the straight elastica's segments (56 correctors).  The stored
+#: point is the same interpolant of the correctors' states, at the root.  Where the segment's end
+#: points are its own correctors (:attr:`~rodbvp.continuation.segment.Segment.exact_ends`: straight
+#: rods, helices in their frame) they are two of the points (Chebyshev-Lobatto): 7 correctors, not 9.
+BP_DEGREE = 8
 
 
 @dataclass
@@ -165,7 +169,7 @@ class DoubleKernel:
     interpolant has no single extremum on the segment, or no singular value vanishes at it (a
     dip that is no zero), the minimum of sigma_min is located instead, by Brent's minimiser,
     which closes in on a V-shaped minimum only linearly: 34 correctors at the isotropic
-    Greenhill rod's double BP (``greenhill("clamped", ...)``, ds = 0.5), against 11.
+    Greenhill rod's double BP (``greenhill("clamped", ...)``, ds = 0.5), against BP_DEGREE + 1.
     """
 
     kind = "BP"
