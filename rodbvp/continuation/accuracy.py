@@ -7,7 +7,14 @@ the loads and in the twist.  With ``adapt_tol``, every accepted point carries an
 of its error**, and the tolerance of the next corrector is chosen from it:
 
 * **the estimate** (Richardson): the same corrector -- the same arclength condition -- is
-  solved again on the point's mesh with every other node removed, with Newton to round-off.
+  solved again on the point's mesh with every other node removed, with Newton to round-off;
+  where the mesh is not the bisection of that coarser one (after the refinement added an odd
+  number of nodes somewhere, or a coarsening merged a lone pair of intervals), also with the
+  other nodes removed, and the larger difference counts (:func:`coarse_meshes`).  On such a
+  mesh the intervals pair up differently in the two, and one pairing alone can miss the error:
+  at collocation order 6, on a 51-node mesh grown from a start on 3 nodes (the buckled elastica
+  at P = 21.51), every other node gave 8.9e-10 where the point was 2.65e-8 from the exact
+  branch, the other nodes 2.67e-8.
   solve_bvp's collocation (Lobatto IIIA, three stages) is of order 4 at the mesh nodes (a
   problem's ``collocation_order``, 6 for MIRK6), and the parameters are global unknowns of the
   same system, so halving a mesh in the asymptotic range multiplies their error by 2^4.
@@ -73,6 +80,10 @@ TOL_CHANGE = 10.0
 TIGHTEST_TOL = 1e-10
 #: Corrections of one point at tighter tolerances before it is kept above ``accuracy``.
 ACCURACY_RETRIES = 3
+#: A mesh bisects another where each of its added nodes lies within this fraction of the
+#: coarse interval from its middle (:func:`bisects`; linspace meshes and their midpoint
+#: refinements meet it to round-off).
+BISECTION_RTOL = 1e-9
 
 
 def coarse_mesh(t: np.ndarray) -> np.ndarray:
@@ -81,27 +92,57 @@ def coarse_mesh(t: np.ndarray) -> np.ndarray:
     return coarse if coarse[-1] == t[-1] else np.append(coarse, t[-1])
 
 
+def bisects(t: np.ndarray, coarse: np.ndarray) -> bool:
+    """Whether the mesh ``t`` is ``coarse`` with every interval cut in half (each of its other
+    nodes within BISECTION_RTOL of the interval's middle)."""
+    if t.size != 2 * coarse.size - 1:
+        return False
+    middles = 0.5 * (coarse[1:] + coarse[:-1])
+    return bool(np.all(np.abs(t[1::2] - middles) <= BISECTION_RTOL * np.diff(coarse)))
+
+
+def coarse_meshes(t: np.ndarray) -> list[np.ndarray]:
+    """The meshes the estimate compares with (module docstring): every other node of ``t``
+    (:func:`coarse_mesh`), and where ``t`` is not its bisection, the other nodes too (both
+    ends added): on a mesh refined here and there the intervals pair up differently in the two."""
+    even = coarse_mesh(t)
+    if bisects(t, even):
+        return [even]
+    odd = np.concatenate([t[:1], t[1:-1:2], t[-1:]])
+    return [even, odd]
+
+
 def error_estimate(problem: ArclengthProblem, solution: Solution, scales: BranchScales, tol: float) -> float:
     """The estimated relative error of ``solution`` (a corrector of ``problem`` at ``tol``) in
-    (y(-L/2), p) and y(L/2): its difference from the corrector on the coarse mesh over
-    2^q - 1, q = :func:`estimate_order` (inf when neither Newton nor solve_bvp converges on the coarse mesh)."""
-    mesh = coarse_mesh(solution.t)
-    # the coarse collocation solution itself, to round-off: whether that mesh is fine enough
-    # for tol is not the question (a mesh too coarse gives a large estimate, as it should)
-    guess = (mesh, solution(mesh), solution.p)
-    coarse = newton_on_mesh(problem, *guess)
-    if coarse.singular or not coarse.at_roundoff:
-        # the checked solve, whose fallback is solve_bvp's damped Newton (a failure there is no
-        # estimate); rare: it retries this Newton first
-        coarse = solve(problem, guess, tol=tol * halving_growth(problem.collocation_order), fixed_mesh=True,
-                       roundoff=True)
-        if not coarse.converged:
-            return np.inf
+    (y(-L/2), p) and y(L/2): its largest difference from the correctors on the
+    :func:`coarse_meshes` over 2^q - 1, q = :func:`estimate_order` (inf when neither Newton nor
+    solve_bvp converges on one of them)."""
     n = solution.y.shape[0]
     fine = np.concatenate([point_vector(solution.y, solution.p), solution.y[:, -1]])
-    approximate = np.concatenate([point_vector(coarse.y, coarse.p), coarse.y[:, -1]])
     size = np.maximum(np.abs(fine), 1.0 / np.concatenate([scales.weights, scales.weights[:n]]))
-    return float(np.max(np.abs(fine - approximate) / size) / (2 ** estimate_order(problem.collocation_order) - 1))
+    difference = 0.0
+    for mesh in coarse_meshes(solution.t):
+        coarse = _coarse_corrector(problem, solution, mesh, tol)
+        if coarse is None:
+            return np.inf
+        approximate = np.concatenate([point_vector(coarse.y, coarse.p), coarse.y[:, -1]])
+        difference = max(difference, float(np.max(np.abs(fine - approximate) / size)))
+    return difference / (2 ** estimate_order(problem.collocation_order) - 1)
+
+
+def _coarse_corrector(problem: ArclengthProblem, solution: Solution, mesh: np.ndarray, tol: float):
+    """The collocation solution of ``problem`` on ``mesh`` from ``solution``, to round-off (the
+    Newton result or a Solution), or None where it does not converge.  Whether that mesh is fine
+    enough for tol is not the question: a mesh too coarse gives a large estimate, as it should."""
+    guess = (mesh, solution(mesh), solution.p)
+    coarse = newton_on_mesh(problem, *guess)
+    if not coarse.singular and coarse.at_roundoff:
+        return coarse
+    # the checked solve, whose fallback is solve_bvp's damped Newton (a failure there is no
+    # estimate); rare: it retries this Newton first
+    coarse = solve(problem, guess, tol=tol * halving_growth(problem.collocation_order), fixed_mesh=True,
+                   roundoff=True)
+    return coarse if coarse.converged else None
 
 
 def next_tolerance(tol: float, error: float, accuracy: float, loosest: float,
