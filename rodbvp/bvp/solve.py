@@ -258,15 +258,19 @@ def check(solution: Solution, tol: float) -> dict[str, float]:
     problem = solution.problem
     y, dy = solution.check_grid_states_and_derivatives()
     f = problem.fun(solution.check_grid[0], y, solution.p)
-    ode = np.maximum(np.abs(dy - f) - _derivative_roundoff(solution.t, solution.y), 0.0) / (1.0 + np.abs(f))
     obs = solution.check_grid_observables()
     F2, FS = obs["F_squared"], obs["F_dot_S"]
     full = problem.full_parameters(solution.p)
     bc = problem.evaluate_bc(solution.y[:, 0], solution.y[:, -1], full)[0]
+    # states that diverged (a Newton iteration that left its basin) carry infinite slopes and
+    # first integrals: their measures come out NaN, which the verdict refuses, without a warning
+    with np.errstate(invalid="ignore"):
+        ode = np.maximum(np.abs(dy - f) - _derivative_roundoff(solution.t, solution.y), 0.0) / (1.0 + np.abs(f))
+        drifts = [float(np.abs(G - G[0]).max() / max(1.0, np.abs(G).max())) for G in (F2, FS)]
     out = {
         "ode_residual": float(ode.max()),
-        "force_squared_drift": float(np.abs(F2 - F2[0]).max() / max(1.0, np.abs(F2).max())),
-        "force_dot_torque_drift": float(np.abs(FS - FS[0]).max() / max(1.0, np.abs(FS).max())),
+        "force_squared_drift": drifts[0],
+        "force_dot_torque_drift": drifts[1],
         "bc_residual": float(np.abs(bc).max()) if bc.size else 0.0,
     }
     layout = problem.equations.layout
