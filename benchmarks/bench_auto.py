@@ -45,8 +45,8 @@ see.  So both codes run the same slightly anisotropic rod, chi2 = 1 + EPS: rodbv
 ``greenhill(..., twist_free=False, energy=anisotropic_kirchhoff(chi2=1 + EPS))``, in the
 material-frame layout.
 
-``--order 6`` runs rodbvp's problems in its sixth-order collocation (MIRK6 with a quintic
-continuous solution, :mod:`rodbvp.bvp.schemes`) instead of solve_bvp's order 4.
+rodbvp's problems are solved in its default collocation, of order 6 (MIRK6 with a quintic
+continuous solution, :mod:`rodbvp.bvp.schemes`); ``--order 4`` runs them in solve_bvp's.
 
 ``--trivial`` holds rodbvp's straight branches to the problems' closed-form trivial branches
 (``stay_on_trivial``), as a user who knows them would; AUTO has no such option.  The elastica's
@@ -55,7 +55,7 @@ along the rod, its closed form's interpolant is not exact between the nodes, and
 first small twists (ODE residual 3e-11 at twist 0.5, 4e-8 at 3) Newton corrects it as without
 the option.
 
-    AUTO_DIR=/path/to/auto-07p python benchmarks/bench_auto.py [--repeat 3] [--tol 1e-8] [--trivial] [--order 6]
+    AUTO_DIR=/path/to/auto-07p python benchmarks/bench_auto.py [--repeat 3] [--tol 1e-8] [--trivial] [--order 4]
 """
 
 from __future__ import annotations
@@ -84,7 +84,7 @@ from scipy.optimize import brentq  # noqa: E402
 from scipy.special import ellipe, ellipk  # noqa: E402
 
 # rodbvp entry points: the only ones this benchmark uses (keep them in this block)
-from rodbvp.bvp.problem import COLLOCATION_ORDERS  # noqa: E402
+from rodbvp.bvp.problem import COLLOCATION_ORDERS, DEFAULT_COLLOCATION_ORDER  # noqa: E402
 from rodbvp.continuation.engine import Continuation, ContinuationSettings  # noqa: E402
 from rodbvp.energy.models import anisotropic_kirchhoff  # noqa: E402
 from rodbvp.problems.straight_rod import elastica_load, elastica_pinned, greenhill  # noqa: E402
@@ -330,7 +330,7 @@ def accuracy_settings(fixed_tol: float | None) -> dict:
 
 
 def run_rodbvp_greenhill(runs: dict[str, Run], accuracy: dict, max_steps: int = 2000, start_twist: float = 0.0,
-                         trivial: bool = False, order: int = 4):
+                         trivial: bool = False, order: int = DEFAULT_COLLOCATION_ORDER):
     start = time.perf_counter()
     problem, guess = greenhill("clamped", start_twist, chi3=CHI3, nodes=101, twist_free=False,
                                energy=anisotropic_kirchhoff(chi2=1 + EPS, chi3=CHI3))
@@ -345,7 +345,7 @@ def run_rodbvp_greenhill(runs: dict[str, Run], accuracy: dict, max_steps: int = 
 
 
 def run_rodbvp_elastica(runs: dict[str, Run], accuracy: dict, max_steps: int = 2000, trivial: bool = False,
-                        order: int = 4):
+                        order: int = DEFAULT_COLLOCATION_ORDER):
     start = time.perf_counter()
     problem, guess = elastica_pinned(0.0, nodes=101)
     problem = problem.with_collocation_order(order)
@@ -372,7 +372,7 @@ def _run_rodbvp(runs: dict[str, Run] | None, start: float, engine: Continuation,
     _rodbvp_branch(runs["buckled"], buckled, time.perf_counter() - middle, observable)
 
 
-def warm_up(accuracy: dict, start_twist: float, trivial: bool = False, order: int = 4) -> None:
+def warm_up(accuracy: dict, start_twist: float, trivial: bool = False, order: int = DEFAULT_COLLOCATION_ORDER) -> None:
     """Load rodbvp's compiled kernels (numba's cache) before timing."""
     run_rodbvp_greenhill(None, accuracy, max_steps=3, start_twist=start_twist, trivial=trivial, order=order)
     run_rodbvp_elastica(None, accuracy, max_steps=3, trivial=trivial, order=order)
@@ -450,9 +450,10 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--trivial", action="store_true",
                         help="hold rodbvp's straight branches to the problem's trivial branch (stay_on_trivial: "
                              "the correctors are the closed-form straight rods; AUTO knows no such thing)")
-    parser.add_argument("--order", type=int, choices=COLLOCATION_ORDERS, default=4,
-                        help="rodbvp's collocation order: 4, solve_bvp's (the default), or 6 (MIRK6, quintic "
-                             "continuous solution; AUTO's NCOL 4 is of order 8 at its mesh points)")
+    parser.add_argument("--order", type=int, choices=COLLOCATION_ORDERS, default=DEFAULT_COLLOCATION_ORDER,
+                        help=f"rodbvp's collocation order: 4, solve_bvp's, or 6 (MIRK6, quintic continuous solution; "
+                             f"AUTO's NCOL 4 is of order 8 at its mesh points); default {DEFAULT_COLLOCATION_ORDER}, "
+                             "rodbvp's"),
     args = parser.parse_args(argv)
     # solve_bvp's note when a tolerance is clipped to its floor: noise in this table
     warnings.filterwarnings("ignore", message="`tol` is too low")

@@ -9,7 +9,7 @@ from rodbvp.bc import conditions as C
 from rodbvp.bvp.critical import locate_critical
 from rodbvp.bvp.critical import critical_points_along
 from rodbvp.bvp.linearized import DEFAULT_STEPS, MIN_STEPS, StepsError, constant_jacobians, linearize, sign_fixed
-from rodbvp.bvp.problem import BoundaryValueProblem, ProblemDefinitionError
+from rodbvp.bvp.problem import SOLVE_BVP_ORDER, BoundaryValueProblem, ProblemDefinitionError
 from rodbvp.bvp.solve import (
     CHECK_POINTS_PER_INTERVAL,
     ConvergenceError,
@@ -98,6 +98,7 @@ def test_a_problem_without_unknowns_is_solved(order):
 
 def test_a_continuous_solution_of_other_states_is_refused():
     problem, guess = elastica_pinned(elastica_load(1.5), amplitude=1.35)
+    problem = problem.with_collocation_order(SOLVE_BVP_ORDER)
     solution = solve(problem, guess, tol=1e-6)
     other = Solution(problem, solution.t[::2], solution.y[:, ::2], solution.p)
     with pytest.raises(ValueError, match="not one of these states"):

@@ -11,7 +11,7 @@ from scipy.integrate import solve_bvp
 from scipy.optimize import brentq
 
 from rodbvp.bvp.collocation import newton_on_mesh
-from rodbvp.bvp.problem import COLLOCATION_ORDERS, ProblemDefinitionError
+from rodbvp.bvp.problem import COLLOCATION_ORDERS, SOLVE_BVP_ORDER, ProblemDefinitionError
 from rodbvp.bvp.schemes import CollocationSystem
 from rodbvp.bvp.solve import solve
 from rodbvp.exact.helix import Helix
@@ -68,9 +68,11 @@ def test_collocation_jacobian_matches_finite_differences(case, order, rng):
 
 @pytest.mark.parametrize("case", CASES)
 def test_newton_on_mesh_finds_solve_bvps_solution(case, rng):
-    """From a perturbed guess on solve_bvp's mesh, Newton lands on what solve_bvp itself
-    finds on that mesh at its tightest tolerance, and its interval residuals are solve_bvp's."""
+    """From a perturbed guess on solve_bvp's mesh, Newton on solve_bvp's equations (collocation
+    order 4) lands on what solve_bvp itself finds on that mesh at its tightest tolerance, and its
+    interval residuals are solve_bvp's."""
     problem, solution = CASES[case]()
+    problem = problem.with_collocation_order(SOLVE_BVP_ORDER)
     t = solution.t
     reference = solve_bvp(problem.fun, problem.bc, t, solution.y, solution.p, fun_jac=problem.fun_jac,
                           bc_jac=problem.bc_jac, tol=1e-12, bc_tol=1e-12, max_nodes=t.size)

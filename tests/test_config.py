@@ -95,11 +95,11 @@ def test_problem_keys_and_kinds(capsys, tmp_path):
 
 @pytest.mark.parametrize("order", [None, 4, 6])
 def test_the_collocation_order_is_the_problems(order):
-    """``collocation_order`` in [problem] is the order of the run's problem (default 4), which
-    every solution of the run is solved and represented in."""
+    """``collocation_order`` in [problem] is the order of the run's problem (default 6, MIRK6),
+    which every solution of the run is solved and represented in."""
     text = GOOD if order is None else GOOD.replace("nodes = 41", f"nodes = 41\ncollocation_order = {order}")
     prepared = prepare(check_config(tomllib.loads(text)))
-    assert prepared.problem.collocation_order == (order or 4)
+    assert prepared.problem.collocation_order == (order or 6)
 
 
 def test_unknown_sections_and_keys_and_several_at_once(capsys, tmp_path):

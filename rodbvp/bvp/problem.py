@@ -7,7 +7,7 @@ build unless #states + #unknowns = #conditions.  A parameter named like one of t
 continuable parameters (``chi2``, ``chi3``, ...: :attr:`RodEquations.energy_parameter_names`)
 sets that energy parameter, with exact Jacobian columns in ``fun_jac`` and ``bc_jac``.
 ``collocation_order`` chooses the discretisation its solutions are computed and represented in
-(:mod:`rodbvp.bvp.schemes`): 4, solve_bvp's, or 6.
+(:mod:`rodbvp.bvp.schemes`): 4, solve_bvp's, or 6 (the default, DEFAULT_COLLOCATION_ORDER).
 """
 
 from __future__ import annotations
@@ -29,7 +29,15 @@ T_START, T_END = -0.5, 0.5
 #: continuous solution) and the sixth-order MIRK scheme (6, quintic continuous solution).
 SOLVE_BVP_ORDER = 4
 COLLOCATION_ORDERS = (SOLVE_BVP_ORDER, 6)
-DEFAULT_COLLOCATION_ORDER = SOLVE_BVP_ORDER
+#: Sixth order: deformed rods need a fraction of the nodes at equal accuracy, and the branches
+#: cost less -- benchmarks/bench_auto.py: Greenhill's straight and buckled branches 0.96 s and
+#: 1.42 s at order 4, 0.69 s and 0.66 s at 6, the buckled elastica 0.230 s and 0.159 s, its
+#: stored points 1.7e-9 and 6.8e-10 from the elliptic solution; nine of the eleven shipped runs
+#: are faster.  Symmetric states are exact in both, and order 4 is a little cheaper on them (the
+#: straight elastica: 52 against 62 ms).  solve_bvp (order 4) stays the fallback corrector: its
+#: solution is brought to the sixth-order equations by Newton on its mesh
+#: (:func:`~rodbvp.bvp.solve.solve`).
+DEFAULT_COLLOCATION_ORDER = 6
 
 
 class ProblemDefinitionError(ValueError):

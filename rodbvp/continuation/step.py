@@ -141,9 +141,10 @@ def correct(extended: BoundaryValueProblem, origin: Point, direction: np.ndarray
     Without a ``guess`` the predictor of :func:`predict` (quadratic through ``previous`` when
     given) on the mesh of :func:`step_mesh`, which may grow by MESH_GROWTH_LIMIT (without
     ``bounded_growth`` up to ``max_nodes``: the first step of a switched branch, whose predictor
-    carries a mode the parent branch's mesh was never refined for); with one (t, y, p) the collocation equations are solved on its mesh as it is (the
-    fixed-mesh correctors of special-point location).  With ``trivial`` (a branch held to the
-    trivial branch) the :func:`trivial_corrector` on that mesh, where it has one.
+    carries a mode the parent branch's mesh was never refined for); with one (t, y, p) the
+    collocation equations are solved on its mesh as it is (the fixed-mesh correctors of
+    special-point location).  With ``trivial`` (a branch held to the trivial branch) the
+    :func:`trivial_corrector` on that mesh, where it has one.
     """
     fixed = guess is not None
     if trivial:
