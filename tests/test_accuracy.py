@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 from rodbvp.continuation import Continuation, ContinuationSettings
-from rodbvp.continuation.accuracy import TIGHTEST_TOL, coarse_mesh, error_estimate
+from rodbvp.continuation.accuracy import TIGHTEST_TOL, bisects, coarse_mesh, coarse_meshes, error_estimate
 from rodbvp.continuation.arclength import ArclengthProblem
 from rodbvp.continuation.step import EXACT_STATE_NODES
 from rodbvp.problems.straight_rod import elastica_load, elastica_pinned
@@ -161,3 +161,17 @@ def test_a_long_first_step_of_a_switched_branch_stays_on_its_branch(nodes):
     first = branch.frame.iloc[1]
     assert branch.points[1].ds < 20.0
     assert _distance_from_exact(first["value"], first["end_rotation"]) <= accuracy
+
+
+def test_an_unpaired_mesh_is_estimated_against_both_of_its_halves():
+    """A mesh that bisects its every other node (a linspace, or one with every interval cut) is
+    compared with that one alone; one refined in a single interval is not its bisection there,
+    and its other nodes (both ends added) are a second coarse mesh."""
+    uniform = np.linspace(-0.5, 0.5, 11)
+    assert [m.size for m in coarse_meshes(uniform)] == [6]
+    refined = np.sort(np.append(uniform, 0.5 * (uniform[3] + uniform[4])))
+    even, odd = coarse_meshes(refined)
+    assert not bisects(refined, even)
+    for mesh in (even, odd):
+        assert mesh[0] == refined[0] and mesh[-1] == refined[-1] and np.all(np.isin(mesh, refined))
+    assert np.array_equal(np.union1d(even, odd), refined)
