@@ -43,7 +43,7 @@ COARSENING_SAFETY = 0.5
 #: mesh the test suite starts the straight elastica from and switches off it
 #: (tests/test_accuracy.py).  On the straight elastica's branch the correctors, their checks
 #: and the segments' correctors at the BPs cost a third less than on the start's 101 nodes
-#: (benchmarks/bench_auto.py: 73 against 58-60 ms for P 0 -> 100).
+#: (benchmarks/bench_auto.py at collocation order 4: 73 against 58-60 ms for P 0 -> 100).
 EXACT_STATE_NODES = 3
 
 
