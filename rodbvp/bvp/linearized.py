@@ -347,8 +347,8 @@ def linearize(solution: Solution, steps: int = DEFAULT_STEPS, record: bool = Fal
         # (what constant_jacobians tolerated) perturbs Z by about spread |Z|
         size = np.linalg.norm(generator, 1)
         correction = (np.finfo(float).eps * max(1.0, size) + spread * size) * np.abs(X)
-        t = np.linspace(T_START, T_END, steps + 1)
         if record:
+            t = np.linspace(T_START, T_END, steps + 1)
             propagator = expm((T_END - T_START) / steps * generator)
     else:
         t = np.linspace(T_START, T_END, 2 * steps + 1)
@@ -385,10 +385,13 @@ def constant_jacobians(solution: Solution) -> tuple[np.ndarray, np.ndarray, floa
     which the interpolation alone makes.  The first node's Jacobians are returned."""
     problem, mesh, y = solution.problem, solution.t, solution.y
     probes = np.unique(np.linspace(0, mesh.size - 1, CONSTANCY_PROBES).round().astype(int))
-    if not _spread(*problem.fun_jac(mesh[probes], y[:, probes], solution.p)) <= CONSTANT_COEFFICIENTS_RTOL:
-        return None
-    jac_y, jac_p = problem.fun_jac(mesh, y, solution.p)
+    jac_y, jac_p = problem.fun_jac(mesh[probes], y[:, probes], solution.p)
     spread = _spread(jac_y, jac_p)
+    if not spread <= CONSTANT_COEFFICIENTS_RTOL:
+        return None
+    if probes.size < mesh.size:  # the probes were not every node (a mesh of three is all probes)
+        jac_y, jac_p = problem.fun_jac(mesh, y, solution.p)
+        spread = _spread(jac_y, jac_p)
     if not (spread <= CONSTANT_COEFFICIENTS_RTOL and _affine(solution, jac_y[:, :, 0])):
         return None
     return np.array(jac_y[:, :, 0]), np.array(jac_p[:, :, 0]), spread
