@@ -265,10 +265,15 @@ def _mirk6_jacobian_blocks(h, df_dy, df_dy_stages, df_dp, df_dp_stages, X, V, B)
                                 dY[st, r, c] += weight * AdY[s, r, c]
                             for c in range(k):
                                 dY[st, r, 2 * n + c] += weight * Bs[s, r, c]
-            # A_st dY_st, over the nonzeros of A (the frame rows are sparse)
+            # A_st dY_st, over the nonzeros of A (the frame rows are sparse); at the nodes dY is
+            # [I | 0 | 0] or [0 | I | 0], and A_st dY_st is A_st in its columns
             for r in range(n):
                 for c in range(2 * n + k):
                     AdY[st, r, c] = 0.0
+                if st < 2:
+                    for c in range(n):
+                        AdY[st, r, st * n + c] = A[st, r, c]
+                    continue
                 for q in range(n):
                     a = A[st, r, q]
                     if a != 0.0:
