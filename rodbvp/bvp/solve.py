@@ -14,7 +14,6 @@ from collections.abc import Callable
 from dataclasses import dataclass, field
 
 import numpy as np
-from scipy.integrate import solve_bvp
 
 from rodbvp.bvp.collocation import interpolated, newton_on_mesh, refined_mesh
 from rodbvp.bvp.hermite import HermiteInterpolant
@@ -395,6 +394,10 @@ def _solve_bvp(problem: BoundaryValueProblem, t: np.ndarray, y: np.ndarray, p: n
                max_nodes: int, verbose: int, fixed_mesh: bool, roundoff: bool) -> Solution:
     """solve_bvp from (t, y, p), checked (on a fixed mesh asked for round-off: Newton to
     SOLVE_BVP_ROUNDOFF_TOL, the fallback where :func:`newton_on_mesh` does not get there)."""
+    # imported here: scipy.integrate costs about 0.17 s of every run's start, and at collocation
+    # order 6 Newton on the collocation equations leaves solve_bvp to the rare fallback
+    from scipy.integrate import solve_bvp
+
     newton = SOLVE_BVP_ROUNDOFF_TOL if roundoff and fixed_mesh else tol
     fun, bc, fun_jac, bc_jac = _callbacks(problem, p.size)
     result = solve_bvp(fun, bc, t, y, p if p.size else None, tol=newton,
