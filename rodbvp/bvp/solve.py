@@ -394,7 +394,7 @@ def _solve_bvp(problem: BoundaryValueProblem, t: np.ndarray, y: np.ndarray, p: n
                max_nodes: int, verbose: int, fixed_mesh: bool, roundoff: bool) -> Solution:
     """solve_bvp from (t, y, p), checked (on a fixed mesh asked for round-off: Newton to
     SOLVE_BVP_ROUNDOFF_TOL, the fallback where :func:`newton_on_mesh` does not get there)."""
-    # imported here: scipy.integrate costs about 0.17 s of every run's start, and at collocation
+    # imported here: scipy.integrate costs about 0.3 s of every run's start, and at collocation
     # order 6 Newton on the collocation equations leaves solve_bvp to the rare fallback
     from scipy.integrate import solve_bvp
 

@@ -54,7 +54,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from rodbvp.bvp.collocation import newton_on_mesh
+from rodbvp.bvp.collocation import MeshNewtonResult, newton_on_mesh
 from rodbvp.bvp.problem import DEFAULT_COLLOCATION_ORDER
 from rodbvp.bvp.schemes import RESIDUAL_ORDERS, halving_growth
 from rodbvp.bvp.solve import Solution, solve
@@ -130,7 +130,8 @@ def error_estimate(problem: ArclengthProblem, solution: Solution, scales: Branch
     return difference / (2 ** estimate_order(problem.collocation_order) - 1)
 
 
-def _coarse_corrector(problem: ArclengthProblem, solution: Solution, mesh: np.ndarray, tol: float):
+def _coarse_corrector(problem: ArclengthProblem, solution: Solution, mesh: np.ndarray,
+                      tol: float) -> MeshNewtonResult | Solution | None:
     """The collocation solution of ``problem`` on ``mesh`` from ``solution``, to round-off (the
     Newton result or a Solution), or None where it does not converge.  Whether that mesh is fine
     enough for tol is not the question: a mesh too coarse gives a large estimate, as it should."""

@@ -54,9 +54,11 @@ MINIMUM_SAMPLES = 7
 #: critical-twist table (benchmarks/bench_table.py, 130 critical twists) came out within 1.1e-12,
 #: 7.6e-12 and 1.3e-12 of the linearised problem's at degrees 6, 8 and 10; degree 8 moved the 90
 #: helix BPs of ``rodbvp plots`` by at most 1.4e-12 from degree 10's, and the BPs of the straight
-#: elastica and the anisotropic Greenhill rod (benchmarks/bench_auto.py) by nothing visible at
-#: their accuracy (9e-16 and 1.8e-10), in 32 segment correctors against 40 and 20 against 24.
-#: Degree 6 would need a zoom on the straight elastica's segments (56 correctors).  The stored
+#: elastica and the anisotropic Greenhill rod (benchmarks/bench_auto.py, collocation order 4)
+#: by nothing visible at their accuracy (9e-16 and 1.8e-10), in 32 segment correctors against 40
+#: and 20 against 24; at order 6 Greenhill's come out 4e-11 off, against degree 10's 4e-14 (the
+#: fit stops at CHEBYSHEV_RTOL).  Degree 6 would need a zoom on the straight elastica's segments
+#: (56 correctors).  The stored
 #: point is the same interpolant of the correctors' states, at the root.  Where the segment's end
 #: points are its own correctors (:attr:`~rodbvp.continuation.segment.Segment.exact_ends`: straight
 #: rods, helices in their frame) they are two of the points (Chebyshev-Lobatto): 7 correctors, not 9.
