@@ -434,7 +434,7 @@ class Continuation:
         s = self.settings
         if not s.adapt_tol:
             return new
-        if new.solution.closed_form or new.linearization.constant_coefficients:
+        if new.solution.closed_form or new.symmetric:
             new.error = 0.0
             return new
         problem = ArclengthProblem(self.extended, origin.u, scales.weights * origin.tangent, ds)
@@ -454,9 +454,9 @@ class Continuation:
         branch by construction: ``stay_on_trivial`` is not applied to it."""
         s = self.settings
         tol = s.tol if tol is None else tol
-        # the first step of a switched branch starts at its BP, on the mesh the parent branch
-        # refined for its own states, which may not resolve the bifurcation mode at all (a
-        # straight rod, exact on 3 nodes): its corrector refines as far as max_nodes
+        # the first step of a switched branch starts at its BP, on a mesh the parent branch
+        # refined for its own states (at least its base mesh, step_mesh), which may not resolve
+        # the bifurcation mode at all: its corrector refines as far as max_nodes
         first_switched = switched and current.type == "EP" and current.ds == 0.0
         solution = correct(self.extended, current, current.tangent, ds, scales, tol, s.max_nodes,
                            previous=previous, trivial=self._held_to_trivial(switched),

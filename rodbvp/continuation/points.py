@@ -76,6 +76,13 @@ class Point:
         """The parameter component of the tangent (LP test)."""
         return float(self.tangent[-1])
 
+    @property
+    def symmetric(self) -> bool:
+        """Whether its analysis found a state exact on every mesh: constant Jacobians and an
+        affine interpolant (:attr:`~rodbvp.bvp.linearized.Linearization.constant_coefficients`:
+        the straight rod, the helix in its frame), whose shooting matrix is an exponential."""
+        return self.linearization is not None and self.linearization.constant_coefficients
+
 
 @dataclass(frozen=True)
 class SpecialPoint:

@@ -88,8 +88,7 @@ class Segment:
         detection steps would otherwise differ from the correctors').  Then :meth:`at` returns
         them there, and a locator may use them as samples for free."""
         mesh = self.mesh()
-        return all(np.array_equal(pt.solution.t, mesh) and pt.linearization is not None
-                   and pt.linearization.constant_coefficients for pt in (self.origin, self.end))
+        return all(np.array_equal(pt.solution.t, mesh) and pt.symmetric for pt in (self.origin, self.end))
 
     def _end_derivatives(self) -> tuple[np.ndarray, np.ndarray]:
         """d u / d delta at the two ends: the tangents, scaled so that d(t0 . v)/d delta = 1."""

@@ -84,9 +84,8 @@ def exact_state_mesh(t: np.ndarray) -> np.ndarray:
 def step_mesh(origin: Point, tol: float, base_nodes: int, bounded_growth: bool = True) -> np.ndarray:
     """The mesh a step from ``origin`` is predicted on.
 
-    * A symmetric state -- constant Jacobians and an affine interpolant
-      (:attr:`~rodbvp.bvp.linearized.Linearization.constant_coefficients`: the straight rod, the
-      helix in its frame) -- solves the collocation equations exactly on any mesh, and its
+    * A symmetric state (:attr:`~rodbvp.continuation.points.Point.symmetric`: the straight rod,
+      the helix in its frame) solves the collocation equations exactly on any mesh, and its
       branch stays such a state up to its branch points, where the step continues along it:
       :func:`exact_state_mesh`.  Its test functions come from the matrix exponential,
       independent of the mesh.
@@ -97,9 +96,11 @@ def step_mesh(origin: Point, tol: float, base_nodes: int, bounded_growth: bool =
       was cut to three nodes: its predictor carries the bifurcation mode, of which three nodes
       keep three samples.
     """
-    exact = origin.linearization is not None and origin.linearization.constant_coefficients
     t = origin.solution.t
-    mesh = exact_state_mesh(t) if exact and bounded_growth else coarsened_mesh(origin.solution, tol, base_nodes)
+    if origin.symmetric and bounded_growth:
+        mesh = exact_state_mesh(t)
+    else:
+        mesh = coarsened_mesh(origin.solution, tol, base_nodes)
     if not bounded_growth and mesh.size < base_nodes:
         mesh = np.linspace(t[0], t[-1], base_nodes)
     return mesh
