@@ -58,10 +58,10 @@ MINIMUM_SAMPLES = 7
 #: by nothing visible at their accuracy (9e-16 and 1.8e-10), in 32 segment correctors against 40
 #: and 20 against 24; at order 6 Greenhill's come out 4e-11 off, against degree 10's 4e-14 (the
 #: fit stops at CHEBYSHEV_RTOL).  Degree 6 would need a zoom on the straight elastica's segments
-#: (56 correctors).  The stored
-#: point is the same interpolant of the correctors' states, at the root.  Where the segment's end
-#: points are its own correctors (:attr:`~rodbvp.continuation.segment.Segment.exact_ends`: straight
-#: rods, helices in their frame) they are two of the points (Chebyshev-Lobatto): 7 correctors, not 9.
+#: (56 correctors).  The stored point is the same interpolant of the correctors' states, at the
+#: root.  Where the segment's end points are its own correctors
+#: (:attr:`~rodbvp.continuation.segment.Segment.exact_ends`: straight rods, helices in their
+#: frame) they are two of the points (Chebyshev-Lobatto): 7 correctors, not 9.
 BP_DEGREE = 8
 
 
