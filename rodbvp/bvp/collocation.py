@@ -16,7 +16,9 @@ round-off.  Here:
   the correction that round-off in the residual alone causes (:func:`_roundoff_correction`,
   one more back substitution per factorisation) -- the next would be round-off itself, and
   a slow contraction there is noise, not a stale Jacobian -- or when a correction no longer
-  decreases and the last one was within that margin.
+  decreases and the last one was within that margin.  A correction no larger than the
+  round-off correction itself is not applied: the iterate is the solution to round-off (a
+  predictor on a symmetric state often is), and the equations need not be evaluated again.
   Corrections are measured as max |dy| / (1 + |y|) over the states and the unknown
   parameters, solve_bvp's own relative scale.  A correction that grows right after a
   factorisation above that level ends the iteration short of the floor, and the result says so.
@@ -184,12 +186,18 @@ def newton_on_mesh(problem: BoundaryValueProblem, t: np.ndarray, y: np.ndarray, 
                 break
             lu = None
             continue
+        if size <= floor or size <= ROUNDOFF:
+            # no larger than the correction round-off alone causes: noise, not a correction
+            # (a predictor that is the solution, as on a symmetric state); the iterate and its
+            # evaluation stand
+            previous = size
+            break
         y = y + step[:n * m].reshape((n, m), order="F")
         p = p + step[n * m:]
         state = system.evaluate(y, p)
         slow = size > CHORD_RATE * previous
         previous, fresh = size, False
-        if size <= FLOOR_MARGIN * floor or size <= ROUNDOFF:  # at the floor: what follows is round-off
+        if size <= FLOOR_MARGIN * floor:  # at the floor: what follows is round-off
             break
         if slow:
             lu = None
