@@ -384,7 +384,8 @@ def constant_jacobians(solution: Solution) -> tuple[np.ndarray, np.ndarray, floa
     (2.5e3) moves by 1.5e-12 of itself for a change of one unit in the last place of kappa3,
     which the interpolation alone makes.  The first node's Jacobians are returned."""
     problem, mesh, y = solution.problem, solution.t, solution.y
-    probes = np.unique(np.linspace(0, mesh.size - 1, CONSTANCY_PROBES).round().astype(int))
+    probes = (np.arange(mesh.size) if mesh.size <= CONSTANCY_PROBES
+              else np.unique(np.linspace(0, mesh.size - 1, CONSTANCY_PROBES).round().astype(int)))
     jac_y, jac_p = problem.fun_jac(mesh[probes], y[:, probes], solution.p)
     spread = _spread(jac_y, jac_p)
     if not spread <= CONSTANT_COEFFICIENTS_RTOL:
@@ -402,16 +403,38 @@ def _affine(solution: Solution, jacobian: np.ndarray) -> bool:
     node, and its values on the line of that slope (the cubic Hermite interpolant of affine data
     is that line), to CONSTANT_COEFFICIENTS_RTOL of the state's size.  A slope is a sum of terms
     of the size of |A| |y| (``jacobian``: A at a node), whose round-off it carries: the shear
-    rate dS2 of a helix is 0 from terms of order one, and comes out 4e-14."""
-    t, y, slopes = solution.t, solution.y, solution.slopes
-    terms = np.abs(jacobian) @ np.abs(y)
-    size = np.maximum.reduce([np.abs(y).max(axis=1), np.abs(slopes).max(axis=1), terms.max(axis=1)])[:, None]
-    line = y[:, :1] + slopes[:, :1] * (t - t[0])
-    # a state that is 0 carries the round-off of the arithmetic it came from, which mixes it with
-    # the others (q0 of a nearly straight helix in the frame layout: 2e-16 against a row size
-    # that shrinks with alpha): ROUNDOFF_ULPS units of the largest state's last place at least
-    tolerance = CONSTANT_COEFFICIENTS_RTOL * size + ROUNDOFF_ULPS * np.finfo(float).eps * np.abs(y).max()
-    return bool(np.all(np.abs(slopes - slopes[:, :1]) <= tolerance) and np.all(np.abs(y - line) <= tolerance))
+    rate dS2 of a helix is 0 from terms of order one, and comes out 4e-14.  A state that is 0
+    carries the round-off of the arithmetic it came from, which mixes it with the others (q0 of
+    a nearly straight helix in the frame layout: 2e-16 against a row size that shrinks with
+    alpha): ROUNDOFF_ULPS units of the largest state's last place at least."""
+    return bool(_affine_kernel(solution.t, np.ascontiguousarray(solution.y), np.ascontiguousarray(solution.slopes),
+                               np.ascontiguousarray(jacobian), CONSTANT_COEFFICIENTS_RTOL,
+                               ROUNDOFF_ULPS * np.finfo(float).eps))
+
+
+@njit(cache=True, error_model="numpy")
+def _affine_kernel(t, y, slopes, jacobian, rtol, roundoff):
+    """:func:`_affine` on the nodes t, states y (n, m), their slopes and A at a node: each row
+    within rtol x its size (the largest of |y|, |slope| and (|A| |y|) along it) plus roundoff x
+    the largest |y| of its line y_0 + slope_0 (t - t_0), and of slope_0.  False on a NaN."""
+    n, m = y.shape
+    largest = 0.0
+    for r in range(n):
+        for j in range(m):
+            largest = max(largest, abs(y[r, j]))
+    for r in range(n):
+        size = 0.0
+        for j in range(m):
+            terms = 0.0
+            for c in range(n):
+                terms += abs(jacobian[r, c]) * abs(y[c, j])
+            size = max(size, abs(y[r, j]), abs(slopes[r, j]), terms)
+        tolerance = rtol * size + roundoff * largest
+        for j in range(m):
+            if not (abs(slopes[r, j] - slopes[r, 0]) <= tolerance
+                    and abs(y[r, j] - (y[r, 0] + slopes[r, 0] * (t[j] - t[0]))) <= tolerance):
+                return False
+    return True
 
 
 def _spread(jac_y: np.ndarray, jac_p: np.ndarray) -> float:
@@ -419,6 +442,22 @@ def _spread(jac_y: np.ndarray, jac_p: np.ndarray) -> float:
     the first, relative to its largest entry (one scale for both: a parameter that enters only
     the end conditions has a column of B at round-off, 1e-31 on Greenhill's rod, whose variation
     relative to itself is of order one); NaN where they are not finite."""
-    scale = max(np.abs(jac_y).max(initial=0.0), np.abs(jac_p).max(initial=0.0))
-    deviation = max(np.abs(jac - jac[:, :, :1]).max(initial=0.0) for jac in (jac_y, jac_p))
-    return float(deviation / scale) if scale > 0 else float(deviation)
+    return float(_spread_kernel(np.ascontiguousarray(jac_y), np.ascontiguousarray(jac_p)))
+
+
+@njit(cache=True, error_model="numpy")
+def _spread_kernel(jac_y, jac_p):
+    """:func:`_spread` of the samples jac_y (n, n, m) and jac_p (n, k, m)."""
+    scale, deviation = 0.0, 0.0
+    for jac in (jac_y, jac_p):
+        rows, cols, samples = jac.shape
+        for r in range(rows):
+            for c in range(cols):
+                first = jac[r, c, 0] if samples else 0.0
+                for s in range(samples):
+                    value = jac[r, c, s]
+                    if not np.isfinite(value):
+                        return np.nan
+                    scale = max(scale, abs(value))
+                    deviation = max(deviation, abs(value - first))
+    return deviation / scale if scale > 0 else deviation
