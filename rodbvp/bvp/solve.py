@@ -14,6 +14,7 @@ from collections.abc import Callable
 from dataclasses import dataclass, field
 
 import numpy as np
+from numba import njit
 
 from rodbvp.bvp.collocation import interpolated, newton_on_mesh, refined_mesh
 from rodbvp.bvp.hermite import HermiteInterpolant
@@ -264,10 +265,10 @@ def check(solution: Solution, tol: float) -> dict[str, float]:
     # states that diverged (a Newton iteration that left its basin) carry infinite slopes and
     # first integrals: their measures come out NaN, which the verdict refuses, without a warning
     with np.errstate(invalid="ignore"):
-        ode = np.maximum(np.abs(dy - f) - _derivative_roundoff(solution.t, solution.y), 0.0) / (1.0 + np.abs(f))
         drifts = [float(np.abs(G - G[0]).max() / max(1.0, np.abs(G).max())) for G in (F2, FS)]
     out = {
-        "ode_residual": float(ode.max()),
+        "ode_residual": float(_ode_residual(solution.t, *map(np.ascontiguousarray, (solution.y, dy, f)),
+                                            DERIVATIVE_ROUNDOFF_ULPS * np.finfo(float).eps)),
         "force_squared_drift": drifts[0],
         "force_dot_torque_drift": drifts[1],
         "bc_residual": float(np.abs(bc).max()) if bc.size else 0.0,
@@ -279,14 +280,30 @@ def check(solution: Solution, tol: float) -> dict[str, float]:
     return out
 
 
-def _derivative_roundoff(t: np.ndarray, y: np.ndarray) -> np.ndarray:
-    """The round-off of the interpolant's derivative on the check grid of the mesh ``t``
-    (:func:`check_grid_on`'s order) for node states ``y``: DERIVATIVE_ROUNDOFF_ULPS x eps x
-    (1 + |y|, the larger at the interval's two ends) / h inside each interval, 0 at the nodes
-    (where the derivative is the right-hand side itself)."""
-    size = 1.0 + np.maximum(np.abs(y[:, :-1]), np.abs(y[:, 1:]))
-    per_interval = DERIVATIVE_ROUNDOFF_ULPS * np.finfo(float).eps * size / np.diff(t)
-    return _on_check_grid(per_interval[:, :, None])
+@njit(cache=True, error_model="numpy")
+def _ode_residual(t, y, dy, f, ulps):
+    """The largest ODE residual on the check grid of the mesh t (:func:`check_grid_on`'s
+    order): max(|dy - f| - round-off, 0) / (1 + |f|), dy the interpolant's derivatives and f
+    the right-hand sides there, y the node states.  The round-off of the interpolant's
+    derivative is ``ulps`` x (1 + |y|, the larger at the interval's two ends) / h inside each
+    interval, 0 at the nodes (where the derivative is the right-hand side itself); NaN where
+    any residual is (states that diverged)."""
+    n, points = f.shape
+    stride = CHECK_POINTS_PER_INTERVAL + 1
+    largest = 0.0
+    for g in range(points):
+        interval, place = g // stride, g % stride
+        for r in range(n):
+            roundoff = 0.0
+            if place:
+                size = 1.0 + max(abs(y[r, interval]), abs(y[r, interval + 1]))
+                roundoff = ulps * size / (t[interval + 1] - t[interval])
+            excess = abs(dy[r, g] - f[r, g]) - roundoff
+            value = (excess if excess > 0.0 else 0.0) / (1.0 + abs(f[r, g]))
+            if excess != excess or value != value:
+                return np.nan
+            largest = max(largest, value)
+    return largest
 
 
 _ADVICE = {
