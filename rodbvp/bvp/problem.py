@@ -120,6 +120,12 @@ class BoundaryValueProblem:
         energy = tuple((name, names.index(name)) for name in self.equations.energy_parameter_names
                        if name in names)
         object.__setattr__(self, "_energy", energy)
+        energy_unknowns = tuple(name for name in self.unknowns if name in dict(energy))
+        columns = [index if index < len(PARAMETER_NAMES) else
+                   len(PARAMETER_NAMES) + energy_unknowns.index(name) if name in energy_unknowns else -1
+                   for name, index in zip(self.unknowns, self._unknown_index)]
+        object.__setattr__(self, "_energy_unknowns", energy_unknowns)
+        object.__setattr__(self, "_unknown_columns", np.array(columns, dtype=np.int64))
         object.__setattr__(self, "_bc_columns", (
             self.equations.linear_columns(tuple(name for name, _ in energy)),
             np.array([index for _, index in energy], dtype=np.int64)))
@@ -224,16 +230,26 @@ class BoundaryValueProblem:
         return self.equations.rhs(y, full[0], full[1], self.energy_values(full))
 
     def fun_jac(self, t: np.ndarray, y: np.ndarray, p: np.ndarray):
+        jac_y, jac_nl = self.equations.jacobian(y, *self._energy_arguments(p, self._energy_unknowns))
+        return jac_y, unknown_jacobian(jac_nl, self._unknown_columns)
+
+    def _energy_arguments(self, p: np.ndarray, columns: tuple[str, ...] = ()) -> tuple:
+        """(nu, L, energy values, energy-parameter columns) at the unknowns p."""
         full = self.full_parameters(p)
-        energy_unknowns = tuple(name for name in self.unknowns if name in dict(self._energy))
-        jac_y, jac_nl = self.equations.jacobian(y, full[0], full[1], self.energy_values(full), energy_unknowns)
-        jac_p = np.zeros((y.shape[0], len(self.unknowns), y.shape[1]))
-        for col, (name, idx) in enumerate(zip(self.unknowns, self.unknown_index)):
-            if idx < len(PARAMETER_NAMES):
-                jac_p[:, col] = jac_nl[:, idx]
-            elif name in energy_unknowns:
-                jac_p[:, col] = jac_nl[:, len(PARAMETER_NAMES) + energy_unknowns.index(name)]
-        return jac_y, jac_p
+        return full[0], full[1], self.energy_values(full), columns
+
+    def rhs_arguments(self, p: np.ndarray, jacobian: bool = False) -> tuple:
+        """The compiled right-hand side's arguments at the unknowns p
+        (:meth:`RodEquations.rhs_arguments`), with ``jacobian`` the Jacobian columns of the
+        energy parameters among the unknowns (:attr:`unknown_columns` picks df/dp from them)."""
+        return self.equations.rhs_arguments(*self._energy_arguments(p, self._energy_unknowns if jacobian else ()))
+
+    @property
+    def unknown_columns(self) -> np.ndarray:
+        """For each unknown, its column of the compiled Jacobian df/d(nu, L, energy unknowns)
+        (:meth:`rhs_arguments` with ``jacobian``), or -1 where f does not depend on it (a
+        parameter that enters the end conditions only)."""
+        return self._unknown_columns
 
     def evaluate_bc(self, ya: np.ndarray, yb: np.ndarray, full: np.ndarray):
         """Residuals and (d/dya, d/dyb, d/dp_full) at the ends.
@@ -275,6 +291,16 @@ class BoundaryValueProblem:
                  "  conditions: " + ", ".join(c.label for c in self.conditions)]
         lines += [f"  gauge: {g}" for g in self.gauges]
         return "\n".join(lines)
+
+
+def unknown_jacobian(jac_nl: np.ndarray, columns: np.ndarray) -> np.ndarray:
+    """df/dp (n, k, m) of the unknowns from the compiled df/d(nu, L, energy unknowns) (n, c, m):
+    column ``columns[j]`` for the j-th unknown, zero where that is -1
+    (:attr:`BoundaryValueProblem.unknown_columns`)."""
+    out = np.zeros((jac_nl.shape[0], columns.size, jac_nl.shape[2]))
+    taken = columns >= 0
+    out[:, taken] = jac_nl[:, columns[taken]]
+    return out
 
 
 def _turn_about_z(layout, y: np.ndarray, angle: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:

@@ -45,7 +45,8 @@ from scipy.sparse import csc_matrix
 
 from rodbvp.bvp.block_elimination import BlockLU, block_lu
 from rodbvp.bvp.hermite import HermiteInterpolant
-from rodbvp.bvp.problem import SOLVE_BVP_ORDER, BoundaryValueProblem
+from rodbvp.bvp.problem import SOLVE_BVP_ORDER, BoundaryValueProblem, unknown_jacobian
+from rodbvp.equations.kernels import evaluate_system
 
 #: Lobatto points of the RMS residual estimate: the midpoint +- h sqrt(3/7) / 2, with the
 #: weights 32/45 (midpoint) and 49/90 (each side) of the five-point Lobatto rule on [-1, 1],
@@ -72,31 +73,16 @@ def _lobatto_interior(points: int) -> tuple[np.ndarray, np.ndarray]:
 #: gain little: 13 give 0.53, 0.73, 0.80); solve_bvp's own estimate of its cubic is as loose on
 #: coarse meshes (0.39 at 21 nodes).
 SIXTH_ORDER_RULE = _lobatto_interior(7)
-#: MIRK6 (module docstring): abscissae c, weights v of the second node in the stages, step
-#: weights b and the stage coefficients X (lower triangular; stages 0 and 1 are the nodes).
-MIRK6_C = np.array([0.0, 1.0, 0.25, 0.75, 0.5])
+#: MIRK6 (module docstring): weights v of the second node in the stages, step weights b and the
+#: stage coefficients X (lower triangular; stages 0 and 1 are the nodes).  Its abscissae c enter
+#: no evaluation: the rod's equations are autonomous.
 MIRK6_V = np.array([0.0, 1.0, 5.0 / 32.0, 27.0 / 32.0, 0.5])
 MIRK6_B = np.array([7.0, 7.0, 32.0, 32.0, 12.0]) / 90.0
 MIRK6_X = np.array([[0.0, 0.0, 0.0, 0.0, 0.0], [0.0, 0.0, 0.0, 0.0, 0.0],
                     [9.0 / 64.0, -3.0 / 64.0, 0.0, 0.0, 0.0], [3.0 / 64.0, -9.0 / 64.0, 0.0, 0.0, 0.0],
                     [-5.0 / 24.0, 5.0 / 24.0, 2.0 / 3.0, -2.0 / 3.0, 0.0]])
-#: The interior stages' abscissae of each order's scheme (order 4: the midpoint).
-INTERIOR_ABSCISSAE = {4: np.array([0.5]), 6: MIRK6_C[2:]}
 
 
-def _stage_groups(X: np.ndarray) -> tuple[tuple[int, ...], ...]:
-    """MIRK6's interior stages in groups that need only the stages before the group: each group's
-    right-hand sides are evaluated in one call (stages 2 and 3 need the nodes alone)."""
-    groups: list[list[int]] = []
-    for r in range(2, X.shape[0]):
-        if groups and not np.any(X[r, groups[-1]]):
-            groups[-1].append(r)
-        else:
-            groups.append([r])
-    return tuple(tuple(group) for group in groups)
-
-
-MIRK6_STAGE_GROUPS = _stage_groups(MIRK6_X)
 #: The order of each scheme's continuous solution's residual y' - f: the cubic's is O(h^3), the
 #: quintic's O(h^5) (one below the interpolant's); solve_bvp's tolerance bounds that residual.
 RESIDUAL_ORDERS = {4: 3, 6: 5}
@@ -419,55 +405,48 @@ class CollocationSystem:
         self.t = np.asarray(t, dtype=float)
         self.h = np.diff(self.t)
         self.t_mid = self.t[:-1] + 0.5 * self.h
-        self.t_stages = [self.t[:-1] + c * self.h for c in INTERIOR_ABSCISSAE[self.order]]
 
     def evaluate(self, y: np.ndarray, p: np.ndarray) -> CollocationState:
-        """The equations at (y, p): at order 6 MIRK6's interior stages 2, 3, 4 (``y_stages[r - 2]``),
-        those that need only the nodes evaluated together (MIRK6_STAGE_GROUPS)."""
-        fun, h = self.problem.fun, self.h
-        y = np.ascontiguousarray(y)
-        f = fun(self.t, y, p)
+        """The equations at (y, p): at order 6 MIRK6's interior stages 2, 3, 4 (``y_stages[r - 2]``)
+        in order, each reading the right-hand sides of the stages before it.  The right-hand
+        sides come straight from the compiled kernel at the problem's
+        :meth:`~rodbvp.bvp.problem.BoundaryValueProblem.rhs_arguments` (the problem's ``fun``
+        would prepare them anew for every stage)."""
+        h, rhs = self.h, self.problem.rhs_arguments(p)
+        y = np.ascontiguousarray(y, dtype=float)
+        f = evaluate_system(y, *rhs, None)[0]
         bc = np.asarray(self.problem.bc(y[:, 0], y[:, -1], p), dtype=float)
-        n, m = y.shape
-        y_stages = np.empty((len(self.t_stages), n, m - 1))
-        # zeros: a stage reads the stages not yet evaluated, with a coefficient 0
-        f_stages = np.zeros_like(y_stages)
         if self.order == SOLVE_BVP_ORDER:
-            y_stages[0] = _midpoint_states(y, f, h)
-            f_stages[0] = fun(self.t_mid, y_stages[0], p)
+            y_stages = _midpoint_states(y, f, h)[None]
+            f_stages = evaluate_system(y_stages[0], *rhs, None)[0][None]
             residual, col_res = _residual(y, f, f_stages[0], h, bc)
-        else:
-            for group in MIRK6_STAGE_GROUPS:
-                inner = [r - 2 for r in group]
-                for stage in inner:
-                    y_stages[stage] = _mirk6_stage(y, f, f_stages, h, stage + 2, MIRK6_X, MIRK6_V)
-                values = fun(np.concatenate([self.t_stages[i] for i in inner]),
-                             np.concatenate([y_stages[i] for i in inner], axis=1), p)
-                f_stages[inner] = values.reshape(n, len(inner), m - 1).transpose(1, 0, 2)
-            residual, col_res = _mirk6_residual(y, f, f_stages, h, bc, MIRK6_B)
+            return CollocationState(residual, f, y_stages, f_stages, col_res)
+        n, m = y.shape
+        y_stages = np.empty((MIRK6_B.size - 2, n, m - 1))
+        f_stages = np.empty_like(y_stages)
+        for r in range(2, MIRK6_B.size):
+            y_stages[r - 2] = _mirk6_stage(y, f, f_stages, h, r, MIRK6_X, MIRK6_V)
+            f_stages[r - 2] = evaluate_system(y_stages[r - 2], *rhs, None)[0]
+        residual, col_res = _mirk6_residual(y, f, f_stages, h, bc, MIRK6_B)
         return CollocationState(residual, f, y_stages, f_stages, col_res)
 
     def jacobian(self, y: np.ndarray, p: np.ndarray, state: CollocationState) -> CollocationJacobian:
         """The Jacobian's blocks at (y, p), from the states of ``state`` (its evaluation there)."""
         n, m = y.shape
         stages = state.y_stages.shape[0]
-        df_dy, df_dp = self.problem.fun_jac(self.t, y, p)
+        rhs, columns = self.problem.rhs_arguments(p, jacobian=True), self.problem.unknown_columns
+        _, df_dy, df_nl = evaluate_system(np.ascontiguousarray(y, dtype=float), *rhs, True)
         # the interior stages in one call: intervals of stage 0, then of stage 1, ...
-        inner_y, inner_p = self.problem.fun_jac(np.concatenate(self.t_stages),
-                                                np.concatenate(list(state.y_stages), axis=1), p)
+        _, inner_y, inner_nl = evaluate_system(np.concatenate(list(state.y_stages), axis=1), *rhs, True)
+        df_dp, inner_p = unknown_jacobian(df_nl, columns), unknown_jacobian(inner_nl, columns)
         dbc_dya, dbc_dyb, dbc_dp = self.problem.bc_jac(y[:, 0], y[:, -1], p)
-        if p.size == 0:
-            df_dp, inner_p = np.zeros((n, 0, m)), np.zeros((n, 0, stages * (m - 1)))
-            dbc_dp = np.zeros((n, 0))
         contiguous = np.ascontiguousarray
         if self.order == SOLVE_BVP_ORDER:
-            blocks = _jacobian_blocks(self.h, contiguous(df_dy), contiguous(inner_y), contiguous(df_dp),
-                                      contiguous(inner_p))
+            blocks = _jacobian_blocks(self.h, df_dy, inner_y, df_dp, inner_p)
         else:
             per_stage_y = contiguous(inner_y.reshape(n, n, stages, m - 1).transpose(2, 0, 1, 3))
             per_stage_p = contiguous(inner_p.reshape(n, inner_p.shape[1], stages, m - 1).transpose(2, 0, 1, 3))
-            blocks = _mirk6_jacobian_blocks(self.h, contiguous(df_dy), per_stage_y, contiguous(df_dp), per_stage_p,
-                                            MIRK6_X, MIRK6_V, MIRK6_B)
+            blocks = _mirk6_jacobian_blocks(self.h, df_dy, per_stage_y, df_dp, per_stage_p, MIRK6_X, MIRK6_V, MIRK6_B)
         return CollocationJacobian(*blocks, contiguous(dbc_dya), contiguous(dbc_dyb), contiguous(dbc_dp))
 
     def rms_residuals(self, y: np.ndarray, p: np.ndarray, state: CollocationState,

@@ -162,22 +162,26 @@ class RodEquations:
             )
         return y
 
+    def rhs_arguments(self, nu: float, length: float = 1.0, energy: EnergyValues = None,
+                      columns: Sequence[str] | None = ()) -> tuple:
+        """The arguments of :func:`~rodbvp.equations.kernels.evaluate_system` between the states
+        and ``want_jac``, at nu, L and the energy values ``energy``, with the energy-parameter
+        Jacobian columns of ``columns`` (None: all, :attr:`energy_parameter_names`): what the
+        collocation's compiled equations pass to it at every stage."""
+        pcoefs, pquad = self.linear_columns(columns)
+        return (float(nu), float(length), self.layout.frame_rate, self.layout.helical_rate,
+                *self.kernel_arguments(energy), pcoefs, pquad)
+
     def rhs(self, y: np.ndarray, nu: float, length: float = 1.0, energy: EnergyValues = None) -> np.ndarray:
         """dy/dt at states y of shape (n, m), at the energy values ``energy``."""
-        pcoefs, pquad = self.linear_columns(())
-        return kernels.evaluate_system(self.states(y), float(nu), float(length), self.layout.frame_rate,
-                                       self.layout.helical_rate, *self.kernel_arguments(energy),
-                                       pcoefs, pquad, None)[0]
+        return kernels.evaluate_system(self.states(y), *self.rhs_arguments(nu, length, energy), None)[0]
 
     def rhs_and_jacobian(self, y: np.ndarray, nu: float, length: float = 1.0, energy: EnergyValues = None,
                          columns: Sequence[str] | None = None):
         """(dy/dt, df/dy (n, n, m), df/d(nu, L, p...) (n, 2 + k, m)) in one compiled pass; the
         energy-parameter columns are those of ``columns`` (default all,
         :attr:`energy_parameter_names`), exact (forward mode, no differences)."""
-        pcoefs, pquad = self.linear_columns(columns)
-        return kernels.evaluate_system(self.states(y), float(nu), float(length), self.layout.frame_rate,
-                                       self.layout.helical_rate, *self.kernel_arguments(energy),
-                                       pcoefs, pquad, True)
+        return kernels.evaluate_system(self.states(y), *self.rhs_arguments(nu, length, energy, columns), True)
 
     def jacobian(self, y: np.ndarray, nu: float, length: float = 1.0, energy: EnergyValues = None,
                  columns: Sequence[str] | None = None):
