@@ -37,7 +37,8 @@ def positions(problem: BoundaryValueProblem, y: np.ndarray, s: np.ndarray, nu: f
                      "add frame, planar or cylindrical states")
 
 
-def centreline(solution: Solution, t: np.ndarray) -> np.ndarray:
-    """Positions (3, m) of the solution's centreline at t in [-1/2, 1/2]."""
+def centreline(solution: Solution, t: np.ndarray, states: np.ndarray | None = None) -> np.ndarray:
+    """Positions (3, m) of the solution's centreline at t in [-1/2, 1/2] (``states``: the
+    solution's at t, where the caller has them)."""
     t = np.asarray(t, dtype=float)
-    return positions(solution.problem, solution(t), solution.length * t, solution.nu)
+    return positions(solution.problem, solution(t) if states is None else states, solution.length * t, solution.nu)

@@ -20,6 +20,7 @@ from rodbvp.bvp.collocation import interpolated, newton_on_mesh, refined_mesh
 from rodbvp.bvp.hermite import HermiteInterpolant
 from rodbvp.bvp.problem import SOLVE_BVP_ORDER, BoundaryValueProblem
 from rodbvp.bvp.schemes import continuous_solution
+from rodbvp.equations.layout import PARAMETER_NAMES
 
 #: Default collocation tolerance handed to solve_bvp (its relative residual).
 DEFAULT_TOL = 1e-9
@@ -176,11 +177,11 @@ class Solution:
 
     @property
     def nu(self) -> float:
-        return self.parameters["nu"]
+        return self.problem.full_parameters(self.p)[PARAMETER_NAMES.index("nu")]
 
     @property
     def length(self) -> float:
-        return self.parameters["L"]
+        return self.problem.full_parameters(self.p)[PARAMETER_NAMES.index("L")]
 
     @property
     def check_grid(self) -> tuple[np.ndarray, np.ndarray]:

@@ -25,11 +25,14 @@ from rodbvp.equations.layout import StateLayout
 
 #: Points of the grid on which amplitude measures compare shapes.
 AMPLITUDE_POINTS = 201
+_AMPLITUDE_GRID = np.linspace(T_START, T_END, AMPLITUDE_POINTS)
 
 
-def material_curvatures(solution: Solution, t: np.ndarray) -> np.ndarray:
-    """(kappa_1, kappa_2, kappa_3) in the material frame at t, whatever the layout (3, m)."""
-    material, states = solution.problem.equations.layout.material_states(solution(t), solution.length * t)
+def material_curvatures(solution: Solution, t: np.ndarray, states: np.ndarray | None = None) -> np.ndarray:
+    """(kappa_1, kappa_2, kappa_3) in the material frame at t, whatever the layout (3, m);
+    ``states``: the solution's at t, where the caller has them."""
+    states = solution(t) if states is None else states
+    material, states = solution.problem.equations.layout.material_states(states, solution.length * t)
     return material.core(states)[:3]
 
 
@@ -38,13 +41,15 @@ def amplitude_reference(solution: Solution, problem: BoundaryValueProblem) -> np
     trivial solution: those of its first point, ``solution`` (None where it knows one)."""
     if problem.trivial is not None:
         return None
-    return material_curvatures(solution, np.linspace(T_START, T_END, AMPLITUDE_POINTS))
+    return material_curvatures(solution, _AMPLITUDE_GRID)
 
 
-def amplitude(solution: Solution, problem: BoundaryValueProblem, reference: np.ndarray | None) -> float:
-    """The amplitude of :mod:`this module's <rodbvp.continuation.measures>` docstring."""
-    t = np.linspace(T_START, T_END, AMPLITUDE_POINTS)
-    core = material_curvatures(solution, t)
+def amplitude(solution: Solution, problem: BoundaryValueProblem, reference: np.ndarray | None,
+              states: np.ndarray | None = None) -> float:
+    """The amplitude of :mod:`this module's <rodbvp.continuation.measures>` docstring
+    (``states``: the solution's on the grid of AMPLITUDE_POINTS, where the caller has them)."""
+    t = _AMPLITUDE_GRID
+    core = material_curvatures(solution, t, states)
     if problem.trivial is not None:
         trivial = problem.trivial(solution.parameters)
         layout = problem.equations.layout
@@ -55,22 +60,23 @@ def amplitude(solution: Solution, problem: BoundaryValueProblem, reference: np.n
     return float(np.abs(core - reference).max())
 
 
-def displacement(solution: Solution, problem: BoundaryValueProblem) -> float:
+def displacement(solution: Solution, problem: BoundaryValueProblem, states: np.ndarray | None = None) -> float:
     """The largest distance of the centreline from the trivial solution's at the same
     parameters (in length units; NaN where the problem knows no trivial branch or the layout
-    reconstructs no centreline): the geometric amplitude of a deformed helix, ring or rod."""
+    reconstructs no centreline): the geometric amplitude of a deformed helix, ring or rod
+    (``states``: as in :func:`amplitude`)."""
     from rodbvp.bvp.shape import centreline, positions
 
     if problem.trivial is None:
         return float("nan")
-    t = np.linspace(T_START, T_END, AMPLITUDE_POINTS)
+    t = _AMPLITUDE_GRID
     trivial = problem.trivial(solution.parameters)
     extended = solution.problem
     unknowns = np.array([trivial.unknowns.get(n, p) for n, p in zip(extended.unknowns, solution.p)])
     held = dict(zip(extended.parameter_names, extended.full_parameters(unknowns)))  # the trivial state's
     try:
         reference = positions(extended, trivial.states(t), held["L"] * t, held["nu"])
-        return float(np.linalg.norm(centreline(solution, t) - reference, axis=0).max())
+        return float(np.linalg.norm(centreline(solution, t, states) - reference, axis=0).max())
     except ValueError:
         return float("nan")
 
@@ -92,8 +98,7 @@ def layout_measures(layout: StateLayout) -> dict[str, Callable[[Solution], float
                          "end_z": end_value("z", T_END)})
     if layout.cylindrical:
         def rho_range(sol: Solution) -> float:
-            t = np.linspace(T_START, T_END, AMPLITUDE_POINTS)
-            rho = sol.problem.equations.cylindrical_radius(sol(t), sol.nu)
+            rho = sol.problem.equations.cylindrical_radius(sol(_AMPLITUDE_GRID), sol.nu)
             return float(rho.max() - rho.min())
         measures["rho_range"] = rho_range
     return measures
@@ -106,10 +111,12 @@ def table_row(branch, point, step: int, index: int, problem: BoundaryValueProble
         branch.reference = amplitude_reference(sol, problem)
     bracket = next(((sp.bracket[0], sp.bracket[1]) for sp in branch.special
                     if sp.index == index), ("", ""))
+    states = sol(_AMPLITUDE_GRID)  # the shape measures' samples
     return {"branch": branch.id, "point": index, "label": point.label or "", "type": point.type,
             "status": "located" if point.type else "", "step": step, "ds": point.ds,
             "parameter": branch.parameter, "value": point.parameter, **sol.loads(), **sol.parameters,
-            "amplitude": amplitude(sol, problem, branch.reference), "displacement": displacement(sol, problem),
+            "amplitude": amplitude(sol, problem, branch.reference, states),
+            "displacement": displacement(sol, problem, states),
             **{name: fn(sol) for name, fn in layout_measures(problem.equations.layout).items()},
             "bp_test": point.bp_test, "sigma_min": point.sigma_min, "lp_test": point.lp_test,
             "kernel_dimension": point.kernel_dimension, "niter": sol.niter, "tol": point.tol,

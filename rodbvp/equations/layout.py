@@ -107,9 +107,10 @@ class StateLayout:
         if self.planar and self.twist_free:
             raise LayoutError("a planar rod has no twist: drop twist_free or drop planar")
 
-    @property
+    @cached_property
     def names(self) -> tuple[str, ...]:
-        """State names, row by row."""
+        """State names, row by row (made once: the kernels' callers check every state array's
+        rows against them)."""
         names = list(PLANAR_CORE if self.planar else CORE_NAMES)
         if self.planar:
             names += ["psi", "x", "z"]
