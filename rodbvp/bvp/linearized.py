@@ -384,8 +384,9 @@ def constant_jacobians(solution: Solution) -> tuple[np.ndarray, np.ndarray, floa
     (2.5e3) moves by 1.5e-12 of itself for a change of one unit in the last place of kappa3,
     which the interpolation alone makes.  The first node's Jacobians are returned."""
     problem, mesh, y = solution.problem, solution.t, solution.y
+    # distinct nodes: on a mesh of more than CONSTANCY_PROBES their spacing is at least one
     probes = (np.arange(mesh.size) if mesh.size <= CONSTANCY_PROBES
-              else np.unique(np.linspace(0, mesh.size - 1, CONSTANCY_PROBES).round().astype(int)))
+              else np.linspace(0, mesh.size - 1, CONSTANCY_PROBES).round().astype(int))
     jac_y, jac_p = problem.fun_jac(mesh[probes], y[:, probes], solution.p)
     spread = _spread(jac_y, jac_p)
     if not spread <= CONSTANT_COEFFICIENTS_RTOL:
