@@ -30,11 +30,11 @@ T_START, T_END = -0.5, 0.5
 SOLVE_BVP_ORDER = 4
 COLLOCATION_ORDERS = (SOLVE_BVP_ORDER, 6)
 #: Sixth order: deformed rods need a fraction of the nodes at equal accuracy, and the branches
-#: cost less -- benchmarks/bench_auto.py: Greenhill's straight and buckled branches 0.96 s and
-#: 1.42 s at order 4, 0.69 s and 0.66 s at 6, the buckled elastica 0.230 s and 0.159 s, its
+#: cost less -- benchmarks/bench_auto.py: Greenhill's straight and buckled branches 1.00 s and
+#: 1.77 s at order 4, 0.64 s and 0.59 s at 6, the buckled elastica 0.265 s and 0.135 s, its
 #: stored points 1.7e-9 and 6.8e-10 from the elliptic solution; ten of the eleven shipped runs
-#: are faster.  Symmetric states are exact in both, and order 4 is a little cheaper on them (the
-#: straight elastica: 52 against 62 ms).  solve_bvp (order 4) stays the fallback corrector: its
+#: were faster when it became the default.  Symmetric states are exact in both, at the same cost
+#: (the straight elastica: 46 against 45 ms).  solve_bvp (order 4) stays the fallback corrector: its
 #: solution is brought to the sixth-order equations by Newton on its mesh
 #: (:func:`~rodbvp.bvp.solve.solve`).
 DEFAULT_COLLOCATION_ORDER = 6
