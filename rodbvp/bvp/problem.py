@@ -17,6 +17,7 @@ from dataclasses import dataclass, field, replace
 from typing import NamedTuple
 
 import numpy as np
+from numba import njit
 
 from rodbvp.bc.kernels import Kind, evaluate_conditions
 from rodbvp.bc.conditions import END_INDEX, Condition
@@ -258,16 +259,19 @@ class BoundaryValueProblem:
         are turned forward by +-Omega L / 2 first, so that every condition sees the rod in space
         (the chain rule brings the Jacobians back, the turn's dependence on L included).
         """
-        ends = self.equations.states(np.column_stack([ya, yb]))
-        rate = self.equations.layout.helical_rate
+        layout = self.equations.layout
+        ends = [np.ascontiguousarray(y, dtype=np.float64) for y in (ya, yb)]
+        if any(end.shape != (layout.n,) for end in ends):
+            # the compiled conditions index rows by the layout and must never see another shape
+            raise ValueError(f"end states of shapes {ends[0].shape} and {ends[1].shape} do not fit the layout "
+                             f"{layout.names} ({layout.n} rows)")
+        rate = layout.helical_rate
         if rate != 0.0:
-            turns = [_turn_about_z(self.equations.layout, ends[:, k], rate * full[1] * t)
-                     for k, t in enumerate((T_START, T_END))]
-            ends = np.column_stack([turn[0] for turn in turns])
+            turns = [_turn_about_z(layout, end, rate * full[1] * t) for end, t in zip(ends, (T_START, T_END))]
+            ends = [turn[0] for turn in turns]
         (pcoefs, pquad), pindex = self._bc_columns
         res, ja, jb, jp = evaluate_conditions(
-            np.ascontiguousarray(ends[:, 0]), np.ascontiguousarray(ends[:, 1]),
-            np.ascontiguousarray(full, dtype=np.float64),
+            *ends, np.ascontiguousarray(full, dtype=np.float64),
             *self.equations.kernel_arguments(self.energy_values(full)), *self._table, pcoefs, pquad, pindex,
         )
         if rate != 0.0:
@@ -281,7 +285,7 @@ class BoundaryValueProblem:
 
     def bc_jac(self, ya: np.ndarray, yb: np.ndarray, p: np.ndarray):
         _, ja, jb, jp = self.evaluate_bc(ya, yb, self.full_parameters(p))
-        return ja, jb, jp[:, self.unknown_index]
+        return ja, jb, jp[:, self._unknown_index]
 
     def describe(self) -> str:
         """Human-readable summary: states, unknowns, conditions, gauges."""
@@ -293,13 +297,19 @@ class BoundaryValueProblem:
         return "\n".join(lines)
 
 
+@njit(cache=True)
 def unknown_jacobian(jac_nl: np.ndarray, columns: np.ndarray) -> np.ndarray:
     """df/dp (n, k, m) of the unknowns from the compiled df/d(nu, L, energy unknowns) (n, c, m):
     column ``columns[j]`` for the j-th unknown, zero where that is -1
-    (:attr:`BoundaryValueProblem.unknown_columns`)."""
-    out = np.zeros((jac_nl.shape[0], columns.size, jac_nl.shape[2]))
-    taken = columns >= 0
-    out[:, taken] = jac_nl[:, columns[taken]]
+    (:attr:`BoundaryValueProblem.unknown_columns`).  Compiled: NumPy's fancy indexing took three
+    times as long, at every Jacobian of the collocation and of the variational equations."""
+    n, _, m = jac_nl.shape
+    out = np.zeros((n, columns.size, m))
+    for j in range(columns.size):
+        if columns[j] >= 0:
+            for r in range(n):
+                for s in range(m):
+                    out[r, j, s] = jac_nl[r, columns[j], s]
     return out
 
 
