@@ -22,6 +22,8 @@ O(ds^2) error can leave for it (seen at the family III point of problem (a), s3 
 
 from __future__ import annotations
 
+from functools import cached_property
+
 import numpy as np
 from scipy.optimize import brentq
 
@@ -102,18 +104,26 @@ class Segment:
         x, span = delta / self.length, self.length
         return 2 * x**3 - 3 * x**2 + 1, (x**3 - 2 * x**2 + x) * span, -2 * x**3 + 3 * x**2, (x**3 - x**2) * span
 
+    @cached_property
+    def _end_states(self) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+        """The two end points' states on the frozen mesh and their derivatives in delta there
+        (what :meth:`predicted` blends at every delta)."""
+        t = self.mesh()
+        d0, d1 = self._end_derivatives()
+        return (self.origin.solution(t), self.origin.linearization.perturbation(d0, t),
+                self.end.solution(t), self.end.linearization.perturbation(d1, t))
+
     def predicted(self, delta: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """(t, y, p) at ``delta`` on the frozen mesh: the cubic Hermite interpolant of the two end
         points, their derivatives in delta from their tangents."""
-        t = self.mesh()
         origin, end = self.origin, self.end
         n = origin.solution.y.shape[0]
         d0, d1 = self._end_derivatives()
         w00, w10, w01, w11 = self._hermite_weights(delta)
-        y = (w00 * origin.solution(t) + w10 * origin.linearization.perturbation(d0, t)
-             + w01 * end.solution(t) + w11 * end.linearization.perturbation(d1, t))
+        y0, dy0, y1, dy1 = self._end_states
+        y = w00 * y0 + w10 * dy0 + w01 * y1 + w11 * dy1
         p = w00 * origin.solution.p + w10 * d0[n:] + w01 * end.solution.p + w11 * d1[n:]
-        return t, y, p
+        return self.mesh(), y, p
 
     def predicted_parameter(self, delta: float) -> float:
         """The continuation parameter (the last unknown) of :meth:`predicted` at ``delta``."""

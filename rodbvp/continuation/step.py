@@ -120,13 +120,14 @@ def predict(point: Point, direction: np.ndarray, ds: float, scales: BranchScales
     """
     sol = point.solution
     step = direction / scales.weights
-    y = sol(mesh) + ds * point.linearization.perturbation(step, mesh)
+    states, along = sol(mesh), point.linearization.perturbation(step, mesh)
+    y = states + ds * along
     p = sol.p + ds * step[sol.y.shape[0]:]
     if previous is not None:
         behind = -float(direction @ scales.scaled(previous.u - point.u))
         if behind > 0.0:
             # u(-h) = u + (-h) t + h^2 a  =>  a = (u_previous - u + h t) / h^2
-            back = (previous.solution(mesh) - sol(mesh) + behind * point.linearization.perturbation(step, mesh))
+            back = previous.solution(mesh) - states + behind * along
             y = y + (ds / behind) ** 2 * back
             p = p + (ds / behind) ** 2 * (previous.solution.p - sol.p + behind * step[sol.y.shape[0]:])
     return mesh, y, p
