@@ -335,6 +335,25 @@ def _csc(D0, D1, P, Ba, Bb, Bp):
     return data, indices, indptr
 
 
+@njit(cache=True, error_model="numpy")
+def _quadrature(slopes, fs, weights, total):
+    """total + sum_q w_q sum_rows r^2 per interval, r = (slope - f) / (1 + |f|) at the rule's
+    points (the columns: point by point, interval by interval within each), in the order of
+    NumPy's sums over the rows."""
+    n = slopes.shape[0]
+    intervals = total.size
+    out = total.copy()
+    for q in range(weights.size):
+        for i in range(intervals):
+            column = q * intervals + i
+            squares = 0.0
+            for r in range(n):
+                value = (slopes[r, column] - fs[r, column]) / (1.0 + abs(fs[r, column]))
+                squares += value * value
+            out[i] += weights[q] * squares
+    return out
+
+
 @dataclass
 class CollocationJacobian:
     """The Jacobian of the collocation system by its blocks (the interval blocks D0, D1, P and
@@ -380,7 +399,7 @@ def curvatures(problem: BoundaryValueProblem, t: np.ndarray, y: np.ndarray, p: n
                slopes: np.ndarray) -> np.ndarray:
     """y'' = (df/dy) f at the nodes (n, m): the second derivatives of the quintic interpolant
     (the rod's equations are autonomous: f depends on s only through y)."""
-    df_dy, _ = problem.fun_jac(t, y, p)
+    df_dy = evaluate_system(np.ascontiguousarray(y, dtype=float), *problem.rhs_arguments(p), True)[1]
     return np.einsum("rcm,cm->rm", df_dy, slopes)
 
 
@@ -463,12 +482,9 @@ class CollocationSystem:
         # the quadrature's inner points in one evaluation
         ts = np.concatenate([self.t_mid + offset * self.h for offset in offsets])
         ys, slopes = spline.with_derivatives(ts)
-        fs = self.problem.fun(ts, ys, p)
-        r = ((slopes - fs) / (1.0 + np.abs(fs))).reshape(y.shape[0], len(offsets), -1)
+        fs = evaluate_system(ys, *self.problem.rhs_arguments(p), None)[0]
         total = np.zeros(self.h.size)
         if self.order == SOLVE_BVP_ORDER:
             middle = 1.5 * state.col_res / self.h / (1.0 + np.abs(state.f_stages[0]))
             total = LOBATTO_WEIGHTS[0] * np.sum(middle ** 2, axis=0)
-        for point, weight in enumerate(weights):
-            total += weight * np.sum(r[:, point] ** 2, axis=0)
-        return np.sqrt(0.5 * total)
+        return np.sqrt(0.5 * _quadrature(slopes, fs, np.asarray(weights, dtype=float), total))
