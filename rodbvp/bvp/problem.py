@@ -260,11 +260,7 @@ class BoundaryValueProblem:
         (the chain rule brings the Jacobians back, the turn's dependence on L included).
         """
         layout = self.equations.layout
-        ends = [np.ascontiguousarray(y, dtype=np.float64) for y in (ya, yb)]
-        if any(end.shape != (layout.n,) for end in ends):
-            # the compiled conditions index rows by the layout and must never see another shape
-            raise ValueError(f"end states of shapes {ends[0].shape} and {ends[1].shape} do not fit the layout "
-                             f"{layout.names} ({layout.n} rows)")
+        ends = [self.equations.states(y, ndim=1) for y in (ya, yb)]
         rate = layout.helical_rate
         if rate != 0.0:
             turns = [_turn_about_z(layout, end, rate * full[1] * t) for end, t in zip(ends, (T_START, T_END))]

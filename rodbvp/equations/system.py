@@ -150,11 +150,12 @@ class RodEquations:
             rows.append(all_names.index(name))
         return np.ascontiguousarray(self._linear[0][rows]), np.ascontiguousarray(self._linear[1][rows])
 
-    def states(self, y: np.ndarray) -> np.ndarray:
-        """y as a contiguous float (n, m) array, checked against the layout (the compiled
-        kernels index rows by the layout and must never see another shape)."""
+    def states(self, y: np.ndarray, ndim: int = 2) -> np.ndarray:
+        """y as a contiguous float (n, m) array, or with ``ndim`` 1 one state (n,), checked
+        against the layout (the compiled kernels index rows by the layout and must never see
+        another shape)."""
         y = np.ascontiguousarray(y, dtype=np.float64)
-        if y.ndim != 2 or y.shape[0] != self.layout.n:
+        if y.ndim != ndim or y.shape[0] != self.layout.n:
             raise ValueError(
                 f"states of shape {y.shape} do not fit the layout {self.layout.names} "
                 f"({self.layout.n} rows): were they made for another layout (e.g. before "
