@@ -399,7 +399,7 @@ def curvatures(problem: BoundaryValueProblem, t: np.ndarray, y: np.ndarray, p: n
                slopes: np.ndarray) -> np.ndarray:
     """y'' = (df/dy) f at the nodes (n, m): the second derivatives of the quintic interpolant
     (the rod's equations are autonomous: f depends on s only through y)."""
-    df_dy = evaluate_system(np.ascontiguousarray(y, dtype=float), *problem.rhs_arguments(p), True)[1]
+    df_dy, _ = problem.fun_jac(t, y, p)
     return np.einsum("rcm,cm->rm", df_dy, slopes)
 
 
@@ -429,10 +429,11 @@ class CollocationSystem:
         """The equations at (y, p): at order 6 MIRK6's interior stages 2, 3, 4 (``y_stages[r - 2]``)
         in order, each reading the right-hand sides of the stages before it.  The right-hand
         sides come straight from the compiled kernel at the problem's
-        :meth:`~rodbvp.bvp.problem.BoundaryValueProblem.rhs_arguments` (the problem's ``fun``
-        would prepare them anew for every stage)."""
+        :meth:`~rodbvp.bvp.problem.BoundaryValueProblem.rhs_arguments`, prepared once for the
+        nodes and every stage (the problem's ``fun`` would prepare them anew for each); the nodal
+        states are checked against the layout as ``fun`` checks them."""
         h, rhs = self.h, self.problem.rhs_arguments(p)
-        y = np.ascontiguousarray(y, dtype=float)
+        y = self.problem.equations.states(y)
         f = evaluate_system(y, *rhs, None)[0]
         bc = np.asarray(self.problem.bc(y[:, 0], y[:, -1], p), dtype=float)
         if self.order == SOLVE_BVP_ORDER:
@@ -454,7 +455,7 @@ class CollocationSystem:
         n, m = y.shape
         stages = state.y_stages.shape[0]
         rhs, columns = self.problem.rhs_arguments(p, jacobian=True), self.problem.unknown_columns
-        _, df_dy, df_nl = evaluate_system(np.ascontiguousarray(y, dtype=float), *rhs, True)
+        _, df_dy, df_nl = evaluate_system(self.problem.equations.states(y), *rhs, True)
         # the interior stages in one call: intervals of stage 0, then of stage 1, ...
         _, inner_y, inner_nl = evaluate_system(np.concatenate(list(state.y_stages), axis=1), *rhs, True)
         df_dp, inner_p = unknown_jacobian(df_nl, columns), unknown_jacobian(inner_nl, columns)
@@ -482,7 +483,7 @@ class CollocationSystem:
         # the quadrature's inner points in one evaluation
         ts = np.concatenate([self.t_mid + offset * self.h for offset in offsets])
         ys, slopes = spline.with_derivatives(ts)
-        fs = evaluate_system(ys, *self.problem.rhs_arguments(p), None)[0]
+        fs = self.problem.fun(ts, ys, p)
         total = np.zeros(self.h.size)
         if self.order == SOLVE_BVP_ORDER:
             middle = 1.5 * state.col_res / self.h / (1.0 + np.abs(state.f_stages[0]))
