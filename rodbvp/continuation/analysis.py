@@ -53,9 +53,17 @@ def kernel_dimension(linearization: Linearization, scales: BranchScales,
     double kernel.  ``singular_values``: the scaled matrix's, where the caller has them."""
     sigma = (np.linalg.svd(linearization.matrix / scales.weights, compute_uv=False)
              if singular_values is None else singular_values)
+    roundoff = np.finfo(float).eps * sigma[0]
     truncation = linearization.truncation
-    error = np.linalg.norm(truncation / scales.weights, 2) if truncation is not None else 0.0
-    noise = KERNEL_NOISE * max(error, np.finfo(float).eps * sigma[0])
+    if truncation is None:
+        return int(np.count_nonzero(sigma <= KERNEL_NOISE * roundoff))
+    scaled = truncation / scales.weights
+    # the Frobenius norm bounds the spectral one from above: where the smallest singular value
+    # clears KERNEL_NOISE times it (every regular point), it clears the noise, and the spectral
+    # norm, an SVD of its own, is not needed
+    if sigma[-1] > KERNEL_NOISE * max(np.linalg.norm(scaled), roundoff):
+        return 0
+    noise = KERNEL_NOISE * max(np.linalg.norm(scaled, 2), roundoff)
     return int(np.count_nonzero(sigma <= noise))
 
 
