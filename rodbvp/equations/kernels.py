@@ -461,12 +461,14 @@ def observables(y, nu, codes, exps, coefs, ccoef, quad):
     F^2, F.S, F_3, S_3, F, kappa.S do not depend on the frame)."""
     m = y.shape[1]
     out = np.empty((len(OBSERVABLES), m))
-    work = _workspace(N_INPUT)
+    pcoefs, pquad = no_linear_parameters(coefs.shape[0])
+    # an int64 like evaluate_system's n_inputs: the literal N_INPUT alone compiled _workspace a
+    # second time, 0.3 s of a cold start
+    work = _workspace(N_INPUT + pcoefs.shape[0])
     S, Fvec = work[0], work[13]
     core = np.empty(N_CORE)
     f = np.empty(N_CORE)
     J = np.zeros((N_CORE, N_INPUT))
-    pcoefs, pquad = no_linear_parameters(coefs.shape[0])
     for col in range(m):
         _gather_core(y, col, codes, core)
         energy = core_point_values(core, nu, exps, coefs, ccoef, quad, work, f, J, pcoefs, pquad)[0]
@@ -489,13 +491,13 @@ def equilibrium_residuals(y, dyds, nu, frame_rate, codes, exps, coefs, ccoef, qu
     """
     m = y.shape[1]
     out = np.zeros((5, m))
-    work = _workspace(N_INPUT)
+    pcoefs, pquad = no_linear_parameters(coefs.shape[0])
+    work = _workspace(N_INPUT + pcoefs.shape[0])  # an int64, as in observables
     G = work[1]
     core = np.empty(N_CORE)
     dcore = np.empty(N_CORE)
     f = np.empty(N_CORE)
     J = np.zeros((N_CORE, N_INPUT))
-    pcoefs, pquad = no_linear_parameters(coefs.shape[0])
     for col in range(m):
         _gather_core(y, col, codes, core)
         _gather_core(dyds, col, codes, dcore)
