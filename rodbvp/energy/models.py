@@ -25,6 +25,7 @@ from __future__ import annotations
 
 from collections.abc import Mapping
 from dataclasses import dataclass, field, replace
+from functools import cached_property
 
 import numpy as np
 
@@ -129,13 +130,14 @@ class EnergyModel:
             )
 
     # -- data handed to the compiled kernels -------------------------------------
-    @property
-    def _exponent_list(self) -> list[Exponent]:
+    # (cached: the model is frozen, and the kernels' arguments are asked for at every evaluation)
+    @cached_property
+    def _exponent_list(self) -> tuple[Exponent, ...]:
         """Every exponent of the density and of the linear parameters' term sets, in order."""
         exponents = [tuple(int(e) for e in x) for x in self.terms]
         for parameter in self.linear.values():
             exponents += [tuple(int(e) for e in x) for x in parameter.terms if tuple(x) not in exponents]
-        return exponents
+        return tuple(exponents)
 
     @property
     def exponents(self) -> np.ndarray:
@@ -178,6 +180,10 @@ class EnergyModel:
     @property
     def linear_values(self) -> np.ndarray:
         """The values the model is built at, in the order of :attr:`linear_names`."""
+        return self._linear_values.copy()
+
+    @cached_property
+    def _linear_values(self) -> np.ndarray:
         return np.array([p.value for p in self.linear.values()], dtype=np.float64)
 
     def linear_data(self, names: tuple[str, ...] | None = None) -> tuple[np.ndarray, np.ndarray]:
@@ -203,19 +209,28 @@ class EnergyModel:
         """The arrays the compiled kernels take: (exponents, coefficients, curvature_coef,
         quadratic fast-path data), at the linear parameters' ``values`` (in the order of
         :attr:`linear_names`; default: the model's own)."""
-        coefs, quad = self.coefficients, self.quadratic_data()
+        exponents, coefs, quad, pcoefs, pquads = self._kernel_base
         if values is not None and self.linear:
-            delta = np.asarray(values, dtype=np.float64) - self.linear_values
+            delta = np.asarray(values, dtype=np.float64) - self._linear_values
             if delta.shape != (len(self.linear),):
                 raise EnergyModelError(f"{self.name}: {len(self.linear)} linear parameter values needed "
                                        f"({self.linear_names}), got {np.shape(values)}")
             if np.any(delta != 0.0):
-                pcoefs, pquads = self.linear_data()
                 coefs = coefs + delta @ pcoefs
                 if quad[0] != 0.0:
-                    pquads[:, 0] = 0.0
                     quad = quad + delta @ pquads
-        return self.exponents, coefs, float(self.curvature_coef), quad
+        return exponents, coefs, float(self.curvature_coef), quad
+
+    @cached_property
+    def _kernel_base(self) -> tuple[np.ndarray, ...]:
+        """:meth:`kernel_data`'s arrays at the model's own values, and the linear parameters'
+        term sets it adds at other values (their quadratic flags cleared), made once: every
+        evaluation of the equations asks for them, and away from the model's own values they
+        took 77 us a call to make (the anisotropic Kirchhoff model), 8.6 us from these.  Read,
+        never written: kernel_data hands them out as they are at the model's own values."""
+        pcoefs, pquads = self.linear_data()
+        pquads[:, 0] = 0.0
+        return self.exponents, self.coefficients, self.quadratic_data(), pcoefs, pquads
 
     def with_values(self, **values: float) -> EnergyModel:
         """The same model with some linear parameters at other values (checked again)."""
