@@ -329,9 +329,10 @@ def accuracy_settings(fixed_tol: float | None) -> dict:
     return {"tol": fixed_tol, "adapt_tol": False}
 
 
-def run_rodbvp_greenhill(runs: dict[str, Run], accuracy: dict, max_steps: int = 2000, start_twist: float = 0.0,
-                         trivial: bool = False, order: int = DEFAULT_COLLOCATION_ORDER):
-    start = time.perf_counter()
+def rodbvp_greenhill(accuracy: dict, max_steps: int = 2000, start_twist: float = 0.0, trivial: bool = False,
+                     order: int = DEFAULT_COLLOCATION_ORDER) -> tuple[Continuation, tuple, ContinuationSettings]:
+    """rodbvp's Greenhill branches: the engine of the straight one, its start guess and the buckled
+    one's settings."""
     problem, guess = greenhill("clamped", start_twist, chi3=CHI3, nodes=101, twist_free=False,
                                energy=anisotropic_kirchhoff(chi2=1 + EPS, chi3=CHI3))
     problem = problem.with_collocation_order(order)
@@ -341,12 +342,19 @@ def run_rodbvp_greenhill(runs: dict[str, Run], accuracy: dict, max_steps: int = 
     straight = ContinuationSettings(ds=0.5, ds_max=0.5, max_steps=max_steps, bounds=(-1.0, 10.0),
                                     stay_on_trivial=trivial, **accuracy)
     buckled = ContinuationSettings(ds=0.1, ds_max=1.0, max_steps=max_steps, bounds=(TWIST_END, 20.0), **accuracy)
-    _run_rodbvp(runs, start, Continuation(problem, "twist", straight), guess, buckled, "end_Z")
+    return Continuation(problem, "twist", straight), guess, buckled
 
 
-def run_rodbvp_elastica(runs: dict[str, Run], accuracy: dict, max_steps: int = 2000, trivial: bool = False,
-                        order: int = DEFAULT_COLLOCATION_ORDER):
+def run_rodbvp_greenhill(runs: dict[str, Run] | None, accuracy: dict, max_steps: int = 2000, start_twist: float = 0.0,
+                         trivial: bool = False, order: int = DEFAULT_COLLOCATION_ORDER):
     start = time.perf_counter()
+    engine, guess, buckled = rodbvp_greenhill(accuracy, max_steps, start_twist, trivial, order)
+    _run_rodbvp(runs, start, engine, guess, buckled, "end_Z")
+
+
+def rodbvp_elastica(accuracy: dict, max_steps: int = 2000, trivial: bool = False,
+                    order: int = DEFAULT_COLLOCATION_ORDER) -> tuple[Continuation, tuple, ContinuationSettings]:
+    """rodbvp's elastica branches, as :func:`rodbvp_greenhill`."""
     problem, guess = elastica_pinned(0.0, nodes=101)
     problem = problem.with_collocation_order(order)
     # the straight rod's steps as long in P as AUTO's (DS = 1, DSMAX = 5): there nu = -P moves
@@ -355,7 +363,14 @@ def run_rodbvp_elastica(runs: dict[str, Run], accuracy: dict, max_steps: int = 2
     straight = ContinuationSettings(ds=np.sqrt(2.0), ds_max=5.0 * np.sqrt(2.0), max_steps=max_steps,
                                     bounds=(-1.0, 100.0), stay_on_trivial=trivial, **accuracy)
     buckled = ContinuationSettings(ds=1.0, ds_max=3.0, max_steps=max_steps, bounds=(0.0, ELASTICA_END), **accuracy)
-    _run_rodbvp(runs, start, Continuation(problem, "P", straight), guess, buckled, "end_z")
+    return Continuation(problem, "P", straight), guess, buckled
+
+
+def run_rodbvp_elastica(runs: dict[str, Run] | None, accuracy: dict, max_steps: int = 2000, trivial: bool = False,
+                        order: int = DEFAULT_COLLOCATION_ORDER):
+    start = time.perf_counter()
+    engine, guess, buckled = rodbvp_elastica(accuracy, max_steps, trivial, order)
+    _run_rodbvp(runs, start, engine, guess, buckled, "end_z")
 
 
 def _run_rodbvp(runs: dict[str, Run] | None, start: float, engine: Continuation, guess,
