@@ -77,7 +77,7 @@ CONSTANCY_PROBES = 5
 def _stage(A, B, idx, X, scale, K, out):
     """out = A[:, :, idx] (X + scale K) + [0 | B[:, :, idx]] (one Runge-Kutta stage; K is not
     ``out``).  Row by row, each row's sum over l in order: the arithmetic of a column-by-column
-    sweep, and 15 % faster on the planar elastica's five states (no gain on twelve)."""
+    sweep, 16 % faster on the planar elastica's five states and 2-4 % slower on Greenhill's twelve."""
     n, cols = X.shape
     for i in range(n):
         for j in range(n):
