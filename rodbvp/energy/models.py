@@ -130,7 +130,7 @@ class EnergyModel:
             )
 
     # -- data handed to the compiled kernels -------------------------------------
-    # (cached: the model is frozen, and the kernels' arguments are asked for at every evaluation)
+    # cached where the kernels ask at every evaluation: the model is frozen
     @cached_property
     def _exponent_list(self) -> tuple[Exponent, ...]:
         """Every exponent of the density and of the linear parameters' term sets, in order."""
@@ -208,7 +208,8 @@ class EnergyModel:
     def kernel_data(self, values: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray, float, np.ndarray]:
         """The arrays the compiled kernels take: (exponents, coefficients, curvature_coef,
         quadratic fast-path data), at the linear parameters' ``values`` (in the order of
-        :attr:`linear_names`; default: the model's own)."""
+        :attr:`linear_names`; default: the model's own, whose arrays are the model's: read them,
+        do not write them)."""
         exponents, coefs, quad, pcoefs, pquads = self._kernel_base
         if values is not None and self.linear:
             delta = np.asarray(values, dtype=np.float64) - self._linear_values
