@@ -4,7 +4,9 @@ left"): the wall time spent inside each stage of the continuation, per branch, w
 Each stage is a function of the package, wrapped for the run by a timer at the place its
 callers look it up (:data:`STAGES`); the times are inclusive (a stage contains the stages it
 calls: the corrector contains Newton, Newton its evaluations) and the timers' own cost, about
-a microsecond a call, is in them.  Every branch is run ``--repeat`` times after the same
+a microsecond a call, is in them.  A stage is indented under the one that mostly calls it, not
+only under it: segment correctors also give the end point at a bound, outside the special
+points, and Newton serves every corrector.  Every branch is run ``--repeat`` times after the same
 warm-up as bench_auto.py, and the fastest run is reported, stage by stage.  The branches, their
 settings and rodbvp's accuracy policy are bench_auto.py's own.
 
