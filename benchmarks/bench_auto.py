@@ -468,7 +468,7 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--order", type=int, choices=COLLOCATION_ORDERS, default=DEFAULT_COLLOCATION_ORDER,
                         help=f"rodbvp's collocation order: 4, solve_bvp's, or 6 (MIRK6, quintic continuous solution; "
                              f"AUTO's NCOL 4 is of order 8 at its mesh points); default {DEFAULT_COLLOCATION_ORDER}, "
-                             "rodbvp's"),
+                             "rodbvp's")
     args = parser.parse_args(argv)
     # solve_bvp's note when a tolerance is clipped to its floor: noise in this table
     warnings.filterwarnings("ignore", message="`tol` is too low")
