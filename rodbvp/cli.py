@@ -90,7 +90,7 @@ def _cmd_run(args: argparse.Namespace) -> int:
 
     try:
         folder = run_config(args.config, out=args.out, progress=not args.quiet, resume=args.resume,
-                            overwrite=args.overwrite)
+                            overwrite=args.overwrite, precompile=True)
     except ConfigError as error:
         print(f"rodbvp run: {error}", file=sys.stderr)
         return 2
@@ -150,7 +150,10 @@ def _cmd_plots(args: argparse.Namespace) -> int:
     from rodbvp.plots.paper import regenerate
     from rodbvp.runs.runner import ConfigError, RunError
 
+    from rodbvp.runs.precompile import precompile_kernels
+
     try:
+        precompile_kernels()
         written = regenerate(out=args.out, runs=args.runs, workers=args.workers, quiet=args.quiet)
     except (ConfigError, RunError) as error:
         print(f"rodbvp plots: {error}", file=sys.stderr)

@@ -42,6 +42,7 @@ from rodbvp.continuation.observers import Observer
 from rodbvp.runs.config import DEFAULT_OUTPUT_ROOT, Prepared, RunConfig, check_config, load_config, prepare
 from rodbvp.runs.output import FolderTables
 from rodbvp.runs.schema import ConfigError, toml_repr
+from rodbvp.runs.precompile import precompile_kernels
 from rodbvp.runs.state import DONE, PENDING, RUNNING, STATE_FILE, RunState, StateRecorder, Task
 
 #: Files and folders a run writes (the only ones --overwrite removes).
@@ -66,7 +67,7 @@ class RunInterrupted(KeyboardInterrupt):
 
 
 def run_config(config: Path | str | Mapping, out: Path | str | None = None, progress: bool = True, *,
-               resume: bool = False, overwrite: bool = False, observers: Sequence = ()) -> Path:
+               resume: bool = False, overwrite: bool = False, observers: Sequence = (), precompile: bool = False) -> Path:
     """Run a config: check it, compute branch 1 and the switches, write the tables, summary and
     figures.
 
@@ -85,6 +86,9 @@ def run_config(config: Path | str | Mapping, out: Path | str | None = None, prog
         Discard the run in ``out`` and start again.
     observers : sequence of Observer
         Told of every point, special point, warning and branch end, besides the progress.
+    precompile : bool
+        On a cold kernel cache, compile the kernels on two cores before computing
+        (:func:`~rodbvp.runs.precompile.precompile_kernels`; ``rodbvp run`` does).
 
     Returns
     -------
@@ -115,6 +119,8 @@ def run_config(config: Path | str | Mapping, out: Path | str | None = None, prog
     state = _open_folder(folder, named, prepared, resume, overwrite)
     if state.status == DONE:
         return folder
+    if precompile:
+        precompile_kernels()
     run = _Run(prepared, folder, state, progress, observers)
     try:
         with _GentleInterrupt() as gentle:

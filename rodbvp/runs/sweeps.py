@@ -136,7 +136,8 @@ def sweep(config: Mapping | Path | str, axes: Mapping[str, Sequence] | Sequence[
     out : path
         The sweep's folder (runs in ``out/runs/NNNN``, merged tables in ``out``).
     executor : concurrent.futures.Executor, optional
-        Where the runs go; default a local process pool of ``max_workers`` processes (spawned).
+        Where the runs go; default a local process pool of ``max_workers`` processes (spawned;
+        on a cold kernel cache the kernels are compiled first, :mod:`rodbvp.runs.precompile`).
         A dask.distributed client's ``client.get_executor()`` works the same.
     max_workers : int, optional
         Processes of the default pool (default: the CPU count).
@@ -184,8 +185,10 @@ def sweep(config: Mapping | Path | str, axes: Mapping[str, Sequence] | Sequence[
     runs_root.mkdir(parents=True, exist_ok=True)
     own = executor is None
     if own:
+        from rodbvp.runs.precompile import precompile_kernels
         from rodbvp.workers import process_pool
 
+        precompile_kernels()  # on a cold cache: compiled once, on two cores, not in every worker
         executor = process_pool(max_workers, spawn=True)
     records: list[dict] = []
     try:

@@ -107,6 +107,7 @@ def run(args: argparse.Namespace) -> int:
         print(f"rodbvp table: {error}", file=sys.stderr)
         return 2
     from rodbvp.tables.critical_twists import critical_twist_table, to_markdown
+    from rodbvp.runs.precompile import precompile_kernels
     from rodbvp.workers import process_pool
 
     out = options.pop("out")
@@ -117,6 +118,7 @@ def run(args: argparse.Namespace) -> int:
         print(f"rodbvp table: --out: cannot write {out}: {error}", file=sys.stderr)
         return 2
     started = time.perf_counter()
+    precompile_kernels()  # the pool's workers then load the kernels instead of each compiling them all
     with process_pool(args.jobs) as executor:
         table = critical_twist_table(executor=executor, **options)
     table.to_csv(out, index=False, lineterminator="\n")

@@ -1,0 +1,168 @@
+"""The compiled kernels on a cold cache: compiled on two cores at once before a run.
+
+Every kernel is compiled by Numba with ``cache=True``: the first run on a machine compiles
+them, later runs load them from the on-disk cache.  Numba compiles in the process that first
+calls a kernel, one kernel after another, on one core: a first ``rodbvp run`` of the README's
+config took 36.7-36.9 s on a 2-core machine here, nearly all of it compiling (Numba's compile
+events: 37.5 s of a 41.1 s run timed from inside, with the listener's overhead).  On a cold cache :func:`precompile_kernels` shares that
+work between the run's process and one worker process, each compiling a share into the shared
+cache, in two phases (the first run then took 21.2-21.9 s, its own compile events none):
+
+1. the run's process the end conditions' kernel, the block elimination and the Hermite
+   interpolants (14.7 s of compilation there); the worker the equations' right-hand side,
+   Jacobian and observables (15.6 s), the largest kernels, which the rest need;
+2. once the other's first share is on disk (loaded, not compiled again): the worker one Newton
+   solve of the collocation equations (its stages, residual, Jacobian blocks, round-off
+   estimate, mesh residuals and checks), the run's process one linearisation (the
+   variational equations' Runge-Kutta kernel, their exponential on a constant state, the
+   recorded perturbations).
+
+The run then finds every kernel it needs compiled or on disk.  The shares are representative
+calls on a small pinned elastica, not lists of signatures: the kernels' types do not depend
+on the rod's layout or size, so what these calls compile is what any run calls
+(tests/test_precompile.py: runs of five shipped configs after them compile nothing).  A warm cache (the
+index of the largest kernels current) starts no worker; where the cache cannot be read, or
+the worker fails, the kernels are compiled as the run calls them, as before.
+"""
+
+from __future__ import annotations
+
+import os
+import selectors
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+
+#: How long one phase of the other process may take before the wait is given up (the kernels
+#: are then compiled as the run calls them): several times the slowest phase seen (about 18 s
+#: on 2 cores, with the worker's start).
+PHASE_TIMEOUT = 300.0
+#: What the two processes tell each other, each on a line of its own.
+EQUATIONS_DONE, CONDITIONS_DONE = "equations compiled", "conditions compiled"
+#: The elastica's compressive load and first-mode amplitude in the representative calls: a
+#: bent state, so that the linearisation takes its Runge-Kutta path (on the straight rod its
+#: coefficients are constant and it takes the exponential), and a straight one under the load.
+LOAD, AMPLITUDE = 1.0, 0.3
+#: Mesh nodes of the representative states.
+NODES = 11
+#: Variational steps of the representative linearisation (the kernels' types do not depend on it).
+STEPS = 8
+
+
+def cache_is_cold() -> bool:
+    """Whether the on-disk cache lacks the current compiled equations or end conditions (their
+    index is absent, of another Numba or stale against the source); False where the cache
+    cannot be read (Numba's cache internals differ), so that nothing is started in vain."""
+    from rodbvp.bc.kernels import evaluate_conditions
+    from rodbvp.equations.kernels import evaluate_system
+
+    try:
+        return any(not kernel._cache._cache_file._load_index() for kernel in (evaluate_system, evaluate_conditions))
+    except (AttributeError, OSError, EOFError, ValueError):
+        return False
+
+
+def precompile_kernels(force: bool = False) -> bool:
+    """On a cold cache (or with ``force``), compile the kernels on two cores (module docstring);
+    whether it did.  The worker is ``python -m rodbvp.runs.precompile``, which says on its
+    stdout when its first share is on disk and reads on its stdin when the run's process has
+    its own there (a fresh interpreter: nothing of the caller's script is run again in it)."""
+    if not (force or cache_is_cold()):
+        return False
+    package_root = str(Path(__file__).resolve().parents[2])
+    environment = dict(os.environ, PYTHONPATH=os.pathsep.join(filter(None, (package_root,
+                                                                             os.environ.get("PYTHONPATH")))))
+    worker = subprocess.Popen([sys.executable, "-m", __name__], stdin=subprocess.PIPE, stdout=subprocess.PIPE,
+                              stderr=subprocess.DEVNULL, env=environment, text=True)
+    try:
+        _conditions_share()
+        worker.stdin.write(CONDITIONS_DONE + "\n")
+        worker.stdin.flush()
+        if _said(worker, EQUATIONS_DONE):
+            _variational_share()
+    except BrokenPipeError:  # the worker ended early: the run compiles what it did not
+        pass
+    finally:
+        try:
+            worker.wait(PHASE_TIMEOUT)
+        except subprocess.TimeoutExpired:
+            worker.kill()
+            worker.wait()
+        for stream in (worker.stdin, worker.stdout):
+            stream.close()
+    return True
+
+
+def _said(worker: subprocess.Popen, line: str) -> bool:
+    """Whether the worker says ``line`` on its stdout within PHASE_TIMEOUT (False if it ends first)."""
+    with selectors.DefaultSelector() as selector:
+        selector.register(worker.stdout, selectors.EVENT_READ)
+        if not selector.select(PHASE_TIMEOUT):
+            return False
+    return worker.stdout.readline().strip() == line
+
+
+def _worker() -> None:
+    """The worker: the equations' share, then (once the run's process has its share on disk)
+    one Newton solve of the collocation equations."""
+    _equations_share()
+    print(EQUATIONS_DONE, flush=True)
+    if sys.stdin.readline().strip() == CONDITIONS_DONE:
+        _collocation_share()
+
+
+def _elastica(amplitude: float):
+    from rodbvp.problems.straight_rod import elastica_pinned
+
+    return elastica_pinned(LOAD, amplitude=amplitude, nodes=NODES)
+
+
+def _equations_share() -> None:
+    """The right-hand side, its Jacobian and the observables."""
+    problem, (t, y, p) = _elastica(AMPLITUDE)
+    problem.fun(t, y, p)
+    problem.fun_jac(t, y, p)
+    problem.observables(y, p)
+
+
+def _conditions_share() -> None:
+    """The end conditions with their Jacobians, the block elimination and the Hermite interpolants."""
+    from rodbvp.bvp.block_elimination import block_lu
+    from rodbvp.bvp.hermite import HermiteInterpolant
+
+    problem, (t, y, p) = _elastica(AMPLITUDE)
+    problem.evaluate_bc(y[:, 0], y[:, -1], problem.full_parameters(p))
+    n, k, intervals = y.shape[0], p.size, t.size - 1
+    rng = np.random.default_rng(0)
+    blocks = [rng.random(shape) for shape in ((intervals, n, n), (intervals, n, n), (intervals, n, k),
+                                              (n + k, n), (n + k, n), (n + k, k))]
+    block_lu(*blocks).solve(rng.random(t.size * n + k))
+    slopes = np.zeros_like(y)
+    for interpolant in (HermiteInterpolant(t, y, slopes), HermiteInterpolant(t, y, slopes, slopes)):
+        interpolant(t)
+        interpolant.with_derivatives(t)
+
+
+def _collocation_share() -> None:
+    """One Newton solve of the collocation equations, with its mesh residuals and checks."""
+    from rodbvp.bvp.solve import solve
+
+    problem, guess = _elastica(0.0)
+    solve(problem, guess)
+
+
+def _variational_share() -> None:
+    """Recorded linearisations about a bent state (Runge-Kutta) and the straight rod (exponential)."""
+    from rodbvp.bvp.linearized import linearize
+    from rodbvp.bvp.solve import solution_from_states
+
+    for amplitude in (AMPLITUDE, 0.0):
+        problem, (t, y, p) = _elastica(amplitude)
+        linearization = linearize(solution_from_states(problem, t, y, p), steps=STEPS, record=True)
+        linearization.perturbation(np.ones(y.shape[0] + p.size), t)
+
+
+if __name__ == "__main__":
+    _worker()
