@@ -15,9 +15,12 @@ end conditions and analytic Jacobians, AUTO constants files) at NTST 40, NCOL 4,
 Python interface, in a temporary directory.  It is found through the environment variable
 AUTO_DIR; without it the benchmark says how to get AUTO and exits (status 0).
 
-Timing: every branch is run ``--repeat`` times (default 3) by each code, serially, one
-thread (OMP_NUM_THREADS etc. = 1, set below before numpy and numba load); the median is
-reported.  AUTO's time is its own "Total Time" (omp_get_wtime around reading the constants
+Timing: every branch is run ``--repeat`` times (default 5) by each code, serially, one
+thread (OMP_NUM_THREADS etc. = 1, set below before numpy and numba load), the two codes
+alternating branch by branch; the median times are reported, and as the ratio the median of
+the ratios of the two runs of each repeat, timed one right after the other (the machine's
+speed drifts over minutes; ratios of medians taken minutes apart moved by up to 1.5 times
+between invocations).  AUTO's time is its own "Total Time" (omp_get_wtime around reading the constants
 and starting solution, the continuation and writing fort.7/fort.8, inside the executable;
 printed by AUTO to 3 digits); the wall time of the Python-interface call (process start,
 constants and solution through a pipe, parsing the output) is given beside it.  rodbvp's
@@ -55,7 +58,7 @@ along the rod, its closed form's interpolant is not exact between the nodes, and
 first small twists (ODE residual 3e-11 at twist 0.5, 4e-8 at 3) Newton corrects it as without
 the option.
 
-    AUTO_DIR=/path/to/auto-07p python benchmarks/bench_auto.py [--repeat 3] [--tol 1e-8] [--trivial] [--order 4]
+    AUTO_DIR=/path/to/auto-07p python benchmarks/bench_auto.py [--repeat 5] [--tol 1e-8] [--trivial] [--order 4]
 """
 
 from __future__ import annotations
@@ -264,9 +267,19 @@ class Run:
     def time(self) -> float:
         return statistics.median(self.times)
 
+    def ratios(self, other: Run) -> list[float]:
+        """This run's time over ``other``'s, repeat by repeat."""
+        return [mine / theirs for mine, theirs in zip(self.times, other.times)]
+
     @property
     def wall(self) -> float:
         return statistics.median(self.walls) if self.walls else float("nan")
+
+
+def paired_ratio(run: Run, reference: Run) -> float:
+    """The median of ``run``'s time over ``reference``'s, repeat by repeat (the two timed one
+    right after the other)."""
+    return statistics.median(run.ratios(reference))
 
 
 def _auto_branch(run: Run, result, name: str, total: float, wall: float) -> None:
@@ -455,7 +468,8 @@ def _fmt(value: float, spec: str = ".1e") -> str:
 
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--repeat", type=int, default=3, help="runs per branch and code (median reported)")
+    parser.add_argument("--repeat", type=int, default=5,
+                        help="runs per branch and code (median times, median of the paired ratios reported)")
     parser.add_argument("--greenhill-start", type=float, default=0.0,
                         help="twist at which rodbvp's straight Greenhill branch starts (AUTO's starts at 0)")
     parser.add_argument("--keep", type=Path, default=None, help="keep AUTO's work directory here")
@@ -492,11 +506,14 @@ def main(argv: list[str] | None = None) -> int:
     for name in names:
         run_auto(auto, name, {"straight": Run(), "buckled": Run()})
     warm_up(accuracy, args.greenhill_start, args.trivial, args.order)
+    # each code's run of a branch right after the other's, so that the ratio of each pair sees
+    # the machine at one speed (on a shared 2-core machine its speed drifts by tens of per cent
+    # over minutes; AUTO's straight elastica took 0.024-0.035 s in three invocations)
     for _ in range(args.repeat):
-        for name in names:
-            run_auto(auto, name, auto_runs[name])
+        run_auto(auto, "greenhill", auto_runs["greenhill"])
         run_rodbvp_greenhill(rodbvp_runs["greenhill"], accuracy, start_twist=args.greenhill_start,
                              trivial=args.trivial, order=args.order)
+        run_auto(auto, "elastica", auto_runs["elastica"])
         run_rodbvp_elastica(rodbvp_runs["elastica"], accuracy, trivial=args.trivial, order=args.order)
 
     exact_aniso = anisotropic_greenhill_bps(EPS)
@@ -511,7 +528,8 @@ def main(argv: list[str] | None = None) -> int:
               "(adapt_tol)")
     else:
         print(f"rodbvp: fixed corrector tolerance {args.tol:g} (adapt_tol off, no error estimate)")
-    print(f"times: median of {args.repeat}, serial, one thread; AUTO = its own Total Time "
+    print(f"times: median of {args.repeat}, serial, one thread, the two codes alternating branch by branch; "
+          "AUTO = its own Total Time "
           "(wall, inside the executable), rodbvp = wall time of its calls")
     print(f"Greenhill: the same rod in both codes, chi2 = 1 + {EPS:g}, chi3 = {CHI3:g} "
           "(rodbvp: greenhill(energy=anisotropic_kirchhoff(...)), material-frame layout)")
@@ -530,6 +548,7 @@ def main(argv: list[str] | None = None) -> int:
     print("-" * len(header))
     rows = []
     failures = []
+    spreads = []
     for name in names:
         for kind in ("straight", "buckled"):
             a, r = auto_runs[name][kind], rodbvp_runs[name][kind]
@@ -542,8 +561,10 @@ def main(argv: list[str] | None = None) -> int:
                 print(f"{label:<20}{a.time:7.3f}{a.steps:6d}{_fmt(ea):>9} |{'failed (below)':>24} |")
                 continue
             er = bp_error(r.bps, exact_bps[name]) if kind == "straight" else float("nan")
-            ratio = r.time / a.time
-            per_step = (r.time / max(r.steps, 1)) / (a.time / max(a.steps, 1))
+            ratio = paired_ratio(r, a)
+            spreads.append(f"{label} {min(r.ratios(a)):.2f}-{max(r.ratios(a)):.2f} "
+                           f"(of the best times {min(r.times) / min(a.times):.2f})")
+            per_step = ratio * max(a.steps, 1) / max(r.steps, 1)
             diff, interp, points = agreement(a, r)
             exact_diff, exact_points = auto_at_parameters(auto, name, r) if kind == "buckled" else (float("nan"), 0)
             best = exact_diff if kind == "buckled" else diff
@@ -553,6 +574,8 @@ def main(argv: list[str] | None = None) -> int:
                   f" |{_fmt(diff):>9}{_fmt(interp):>8}{points:4d}")
     for failure in failures:
         print(failure)
+    print(f"ratio: the median over the {args.repeat} repeats of rodbvp's time over AUTO's in the same repeat "
+          f"(times: each code's median); their range, and the ratio of each code's best time: {'; '.join(spreads)}")
     print()
     print("obs: the shared observable, Z(L/2) (Greenhill) and z(L/2) (elastica), against rodbvp's stored points: "
           "'dobs =par' at exactly rodbvp's parameters (AUTO rerun, untimed, with user points UZR there), "
