@@ -127,6 +127,7 @@ class BoundaryValueProblem:
                    for name, index in zip(self.unknowns, self._unknown_index)]
         object.__setattr__(self, "_energy_unknowns", energy_unknowns)
         object.__setattr__(self, "_unknown_columns", np.array(columns, dtype=np.int64))
+        object.__setattr__(self, "_last_conditions", None)  # (ends and parameters, evaluate_bc's result)
         object.__setattr__(self, "_bc_columns", (
             self.equations.linear_columns(tuple(name for name, _ in energy)),
             np.array([index for _, index in energy], dtype=np.int64)))
@@ -258,23 +259,35 @@ class BoundaryValueProblem:
         In a helical layout the end states hold the rod turned back about z by Omega s; they
         are turned forward by +-Omega L / 2 first, so that every condition sees the rod in space
         (the chain rule brings the Jacobians back, the turn's dependence on L included).
+
+        The last evaluation is kept and given again (as copies) for the same ends and
+        parameters: a continuation step evaluates the conditions at one point up to four times
+        (the collocation's residual and Jacobian, the solution's checks, its linearisation), 140
+        of the 193 evaluations on bench_auto.py's straight elastica.
         """
         layout = self.equations.layout
         ends = [self.equations.states(y, ndim=1) for y in (ya, yb)]
+        full = np.ascontiguousarray(full, dtype=np.float64)
+        key = (ends[0].tobytes(), ends[1].tobytes(), full.tobytes())
+        kept = self._last_conditions
+        if kept is not None and kept[0] == key:
+            return tuple(array.copy() for array in kept[1])
         rate = layout.helical_rate
         if rate != 0.0:
             turns = [_turn_about_z(layout, end, rate * full[1] * t) for end, t in zip(ends, (T_START, T_END))]
             ends = [turn[0] for turn in turns]
         (pcoefs, pquad), pindex = self._bc_columns
         res, ja, jb, jp = evaluate_conditions(
-            *ends, np.ascontiguousarray(full, dtype=np.float64),
-            *self.equations.kernel_arguments(self.energy_values(full)), *self._table, pcoefs, pquad, pindex,
+            *ends, full, *self.equations.kernel_arguments(self.energy_values(full)), *self._table,
+            pcoefs, pquad, pindex,
         )
         if rate != 0.0:
             (_, Ta, da), (_, Tb, db) = turns
             jp[:, 1] += rate * (T_START * ja @ da + T_END * jb @ db)
             ja, jb = ja @ Ta, jb @ Tb
-        return res, ja, jb, jp
+        # one assignment of the key with its values: a reader sees a consistent pair
+        object.__setattr__(self, "_last_conditions", (key, (res, ja, jb, jp)))
+        return res.copy(), ja.copy(), jb.copy(), jp.copy()
 
     def bc(self, ya: np.ndarray, yb: np.ndarray, p: np.ndarray) -> np.ndarray:
         return self.evaluate_bc(ya, yb, self.full_parameters(p))[0]
