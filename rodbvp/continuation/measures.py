@@ -15,11 +15,9 @@ switched branch keeps its parent's reference, so its amplitude starts at the BP'
 
 from __future__ import annotations
 
-from collections.abc import Callable
-
 import numpy as np
 
-from rodbvp.bvp.problem import T_END, T_START, BoundaryValueProblem
+from rodbvp.bvp.problem import T_END, T_START, BoundaryValueProblem, TrivialState
 from rodbvp.bvp.solve import Solution
 from rodbvp.equations.layout import StateLayout
 
@@ -44,64 +42,85 @@ def amplitude_reference(solution: Solution, problem: BoundaryValueProblem) -> np
     return material_curvatures(solution, _AMPLITUDE_GRID)
 
 
+def trivial_on_grid(solution: Solution, problem: BoundaryValueProblem) -> tuple[TrivialState, np.ndarray] | None:
+    """The problem's trivial solution at the parameters of ``solution`` and its states on the
+    grid of AMPLITUDE_POINTS (what :func:`amplitude` and :func:`displacement` compare with);
+    None where the problem knows none."""
+    if problem.trivial is None:
+        return None
+    trivial = problem.trivial(solution.parameters)
+    return trivial, trivial.states(_AMPLITUDE_GRID)
+
+
 def amplitude(solution: Solution, problem: BoundaryValueProblem, reference: np.ndarray | None,
-              states: np.ndarray | None = None) -> float:
+              states: np.ndarray | None = None, trivial: tuple[TrivialState, np.ndarray] | None = None) -> float:
     """The amplitude of :mod:`this module's <rodbvp.continuation.measures>` docstring
-    (``states``: the solution's on the grid of AMPLITUDE_POINTS, where the caller has them)."""
+    (``states``: the solution's on the grid of AMPLITUDE_POINTS, ``trivial``: the
+    :func:`trivial_on_grid`, where the caller has them)."""
     t = _AMPLITUDE_GRID
     core = material_curvatures(solution, t, states)
     if problem.trivial is not None:
-        trivial = problem.trivial(solution.parameters)
+        _, trivial_states = trivial_on_grid(solution, problem) if trivial is None else trivial
         layout = problem.equations.layout
-        material, states = layout.material_states(trivial.states(t), solution.length * t)
+        material, states = layout.material_states(trivial_states, solution.length * t)
         reference = material.core(states)[:3]
     if reference is None:
         return 0.0
     return float(np.abs(core - reference).max())
 
 
-def displacement(solution: Solution, problem: BoundaryValueProblem, states: np.ndarray | None = None) -> float:
+def displacement(solution: Solution, problem: BoundaryValueProblem, states: np.ndarray | None = None,
+                 trivial: tuple[TrivialState, np.ndarray] | None = None) -> float:
     """The largest distance of the centreline from the trivial solution's at the same
     parameters (in length units; NaN where the problem knows no trivial branch or the layout
     reconstructs no centreline): the geometric amplitude of a deformed helix, ring or rod
-    (``states``: as in :func:`amplitude`)."""
+    (``states``, ``trivial``: as in :func:`amplitude`)."""
     from rodbvp.bvp.shape import centreline, positions
 
     if problem.trivial is None:
         return float("nan")
     t = _AMPLITUDE_GRID
-    trivial = problem.trivial(solution.parameters)
+    trivial, trivial_states = trivial_on_grid(solution, problem) if trivial is None else trivial
     extended = solution.problem
     unknowns = np.array([trivial.unknowns.get(n, p) for n, p in zip(extended.unknowns, solution.p)])
     held = dict(zip(extended.parameter_names, extended.full_parameters(unknowns)))  # the trivial state's
     try:
-        reference = positions(extended, trivial.states(t), held["L"] * t, held["nu"])
+        reference = positions(extended, trivial_states, held["L"] * t, held["nu"])
         return float(np.linalg.norm(centreline(solution, t, states) - reference, axis=0).max())
     except ValueError:
         return float("nan")
 
 
-def layout_measures(layout: StateLayout) -> dict[str, Callable[[Solution], float]]:
-    """The layout's own columns: the second end's position (frame), the end rotation and end
-    position (planar), the range of the cylindrical radius (cylindrical)."""
-    def end_value(name: str, t: float) -> Callable[[Solution], float]:
-        """The state ``name`` at t, in space (a helical layout's rows are turned forward)."""
-        row = layout.material.row(name)
-        ends = np.array([t])
-        return lambda sol: float(layout.material_states(sol(ends), sol.length * ends)[1][row, 0])
-
-    measures: dict[str, Callable[[Solution], float]] = {}
+def _end_measures(layout: StateLayout) -> dict[str, tuple[str, float]]:
+    """The layout's end columns: name -> (the state, in space, and the end t it is read at)."""
+    measures: dict[str, tuple[str, float]] = {}
     if layout.frame:
-        measures.update({f"end_{name}": end_value(name, T_END) for name in ("X", "Y", "Z")})
+        measures.update({f"end_{name}": (name, T_END) for name in ("X", "Y", "Z")})
     if layout.planar:
-        measures.update({"end_rotation": end_value("psi", T_START), "end_x": end_value("x", T_END),
-                         "end_z": end_value("z", T_END)})
-    if layout.cylindrical:
-        def rho_range(sol: Solution) -> float:
-            rho = sol.problem.equations.cylindrical_radius(sol(_AMPLITUDE_GRID), sol.nu)
-            return float(rho.max() - rho.min())
-        measures["rho_range"] = rho_range
+        measures.update({"end_rotation": ("psi", T_START), "end_x": ("x", T_END), "end_z": ("z", T_END)})
     return measures
+
+
+def layout_measures(layout: StateLayout) -> list[str]:
+    """The names of the layout's own columns: the second end's position (frame), the end
+    rotation and end position (planar), the range of the cylindrical radius (cylindrical)."""
+    return list(_end_measures(layout)) + (["rho_range"] if layout.cylindrical else [])
+
+
+def layout_values(solution: Solution, states: np.ndarray | None = None) -> dict[str, float]:
+    """The layout's own columns (:func:`layout_measures`) at ``solution``, from one evaluation of
+    its two ends in space (a helical layout's rows turned forward); ``states``: as in
+    :func:`amplitude`."""
+    layout = solution.problem.equations.layout
+    ends = np.array([T_START, T_END])
+    in_space = layout.material_states(solution(ends), solution.length * ends)[1]
+    values = {name: float(in_space[layout.material.row(state), 0 if t == T_START else 1])
+              for name, (state, t) in _end_measures(layout).items()}
+    if layout.cylindrical:
+        states = solution(_AMPLITUDE_GRID) if states is None else states
+        rho = solution.problem.equations.cylindrical_radius(states, solution.nu)
+        values["rho_range"] = float(rho.max() - rho.min())
+    return values
 
 
 def table_row(branch, point, step: int, index: int, problem: BoundaryValueProblem) -> dict:
@@ -111,13 +130,13 @@ def table_row(branch, point, step: int, index: int, problem: BoundaryValueProble
         branch.reference = amplitude_reference(sol, problem)
     bracket = next(((sp.bracket[0], sp.bracket[1]) for sp in branch.special
                     if sp.index == index), ("", ""))
-    states = sol(_AMPLITUDE_GRID)  # the shape measures' samples
+    states, trivial = sol(_AMPLITUDE_GRID), trivial_on_grid(sol, problem)  # the shape measures' samples
     return {"branch": branch.id, "point": index, "label": point.label or "", "type": point.type,
             "status": "located" if point.type else "", "step": step, "ds": point.ds,
             "parameter": branch.parameter, "value": point.parameter, **sol.loads(), **sol.parameters,
-            "amplitude": amplitude(sol, problem, branch.reference, states),
-            "displacement": displacement(sol, problem, states),
-            **{name: fn(sol) for name, fn in layout_measures(problem.equations.layout).items()},
+            "amplitude": amplitude(sol, problem, branch.reference, states, trivial),
+            "displacement": displacement(sol, problem, states, trivial),
+            **layout_values(sol, states),
             "bp_test": point.bp_test, "sigma_min": point.sigma_min, "lp_test": point.lp_test,
             "kernel_dimension": point.kernel_dimension, "niter": sol.niter, "tol": point.tol,
             "error": point.error if np.isfinite(point.error) else "", **point.events,
