@@ -153,7 +153,7 @@ def _cmd_plots(args: argparse.Namespace) -> int:
     from rodbvp.runs.precompile import precompile_kernels
 
     try:
-        precompile_kernels()
+        precompile_kernels(announce=None if args.quiet else sys.stderr)
         written = regenerate(out=args.out, runs=args.runs, workers=args.workers, quiet=args.quiet)
     except (ConfigError, RunError) as error:
         print(f"rodbvp plots: {error}", file=sys.stderr)

@@ -28,17 +28,22 @@ the worker fails, the kernels are compiled as the run calls them, as before.
 from __future__ import annotations
 
 import os
+import pickle
 import selectors
 import subprocess
 import sys
 from pathlib import Path
+from typing import TextIO
 
 import numpy as np
 
 #: How long one phase of the other process may take before the wait is given up (the kernels
-#: are then compiled as the run calls them): several times the slowest phase seen (about 18 s
-#: on 2 cores, with the worker's start).
-PHASE_TIMEOUT = 300.0
+#: are then compiled as the run calls them): a guard against a hung worker, several times the
+#: slowest phase seen (about 18 s on 2 cores, the worker's start included).
+PHASE_TIMEOUT = 120.0
+#: What :func:`precompile_kernels` announces.
+ANNOUNCEMENT = ("first start on an empty kernel cache: compiling the kernels on two cores "
+                "(about 20-40 s; later starts load them)")
 #: What the two processes tell each other, each on a line of its own.
 EQUATIONS_DONE, CONDITIONS_DONE = "equations compiled", "conditions compiled"
 #: The elastica's compressive load and first-mode amplitude in the representative calls: a
@@ -60,17 +65,20 @@ def cache_is_cold() -> bool:
 
     try:
         return any(not kernel._cache._cache_file._load_index() for kernel in (evaluate_system, evaluate_conditions))
-    except (AttributeError, OSError, EOFError, ValueError):
+    except (AttributeError, OSError, EOFError, ValueError, pickle.UnpicklingError):
         return False
 
 
-def precompile_kernels(force: bool = False) -> bool:
+def precompile_kernels(force: bool = False, announce: TextIO | None = None) -> bool:
     """On a cold cache (or with ``force``), compile the kernels on two cores (module docstring);
-    whether it did.  The worker is ``python -m rodbvp.runs.precompile``, which says on its
+    whether it did.  A line on the stream ``announce`` says so first (the run shows nothing
+    else meanwhile).  The worker is ``python -m rodbvp.runs.precompile``, which says on its
     stdout when its first share is on disk and reads on its stdin when the run's process has
     its own there (a fresh interpreter: nothing of the caller's script is run again in it)."""
     if not (force or cache_is_cold()):
         return False
+    if announce is not None:
+        print(ANNOUNCEMENT, file=announce, flush=True)
     package_root = str(Path(__file__).resolve().parents[2])
     environment = dict(os.environ, PYTHONPATH=os.pathsep.join(filter(None, (package_root,
                                                                              os.environ.get("PYTHONPATH")))))

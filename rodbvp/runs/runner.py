@@ -32,6 +32,7 @@ summary.json, bifurcation.png and (for problems with a centreline) shapes.png.
 from __future__ import annotations
 
 import itertools
+import sys
 import tempfile
 import time
 from collections.abc import Mapping, Sequence
@@ -119,10 +120,10 @@ def run_config(config: Path | str | Mapping, out: Path | str | None = None, prog
     state = _open_folder(folder, named, prepared, resume, overwrite)
     if state.status == DONE:
         return folder
-    if precompile:
-        precompile_kernels()
     run = _Run(prepared, folder, state, progress, observers)
     try:
+        if precompile:
+            precompile_kernels(announce=sys.stderr if progress else None)
         with _GentleInterrupt() as gentle:
             run.observers.append(gentle)
             run.execute()

@@ -32,6 +32,7 @@ from __future__ import annotations
 
 import copy
 import itertools
+import sys
 import time
 import traceback
 from collections.abc import Mapping, Sequence
@@ -188,7 +189,8 @@ def sweep(config: Mapping | Path | str, axes: Mapping[str, Sequence] | Sequence[
         from rodbvp.runs.precompile import precompile_kernels
         from rodbvp.workers import process_pool
 
-        precompile_kernels()  # on a cold cache: compiled once, on two cores, not in every worker
+        # on a cold cache: compiled once, on two cores, not in every worker
+        precompile_kernels(announce=sys.stderr if progress else None)
         executor = process_pool(max_workers, spawn=True)
     records: list[dict] = []
     try:

@@ -118,7 +118,7 @@ def run(args: argparse.Namespace) -> int:
         print(f"rodbvp table: --out: cannot write {out}: {error}", file=sys.stderr)
         return 2
     started = time.perf_counter()
-    precompile_kernels()  # the pool's workers then load the kernels instead of each compiling them all
+    precompile_kernels(announce=sys.stderr)  # the pool's workers then load the kernels, not each compile them
     with process_pool(args.jobs) as executor:
         table = critical_twist_table(executor=executor, **options)
     table.to_csv(out, index=False, lineterminator="\n")

@@ -1,0 +1,63 @@
+"""Cold start: the README's default run on an empty Numba cache, its kernels compiled on two
+cores first (rodbvp.runs.precompile, what ``rodbvp run`` does) against compiled one after
+another as the run calls them (the baseline), in the same invocation.
+
+Each run is a fresh interpreter with an empty cache of its own (NUMBA_CACHE_DIR), timed from
+its start to its end (imports, compilation, the run, its tables and figures); the two ways
+alternate, so that both see the machine at the same speed, and the ratio is the median of the
+repeats' paired ratios.  A warm run (the cache the last parallel one left) is timed too.
+
+    python benchmarks/bench_cold_start.py [--repeat 2]
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import statistics
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+CONFIG = ROOT / "continuation_runs" / "elastica_pinned.toml"
+RUN = ("import sys\n"
+       "from rodbvp.runs.runner import run_config\n"
+       "run_config(sys.argv[1], out=sys.argv[2], progress=False, precompile=sys.argv[3] == 'parallel')\n")
+
+
+def timed_run(cache: Path, out: Path, mode: str) -> float:
+    """Seconds of one run in a fresh interpreter on the cache ``cache``."""
+    environment = dict(os.environ, NUMBA_CACHE_DIR=str(cache))
+    start = time.perf_counter()
+    subprocess.run([sys.executable, "-c", RUN, str(CONFIG), str(out), mode], env=environment, check=True,
+                   cwd=ROOT)
+    return time.perf_counter() - start
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--repeat", type=int, default=2, help="cold runs of each way (default 2)")
+    args = parser.parse_args(argv)
+    times: dict[str, list[float]] = {"one core": [], "parallel": []}
+    with tempfile.TemporaryDirectory(prefix="bench_cold_") as work:
+        work = Path(work)
+        for repeat in range(args.repeat):
+            for label, mode in (("one core", "serial"), ("parallel", "parallel")):
+                folder = work / f"{mode}{repeat}"
+                times[label].append(timed_run(folder / "cache", folder / "run", mode))
+        warm = timed_run(folder / "cache", folder / "warm", "parallel")
+    ratios = [parallel / serial for serial, parallel in zip(times["one core"], times["parallel"])]
+    print(f"the default run ({CONFIG.name}) on an empty kernel cache, {args.repeat} times each way, alternating:")
+    for label, values in times.items():
+        print(f"  {label:<9} {statistics.median(values):6.1f} s  (runs: {', '.join(f'{v:.1f}' for v in values)})")
+    print(f"  ratio parallel / one core: {statistics.median(ratios):.2f}  (paired: "
+          f"{', '.join(f'{r:.2f}' for r in ratios)})")
+    print(f"warm (the last cache, loaded): {warm:.1f} s")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
