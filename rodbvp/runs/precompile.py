@@ -104,11 +104,15 @@ def precompile_kernels(force: bool = False, announce: TextIO | None = None) -> b
 
 
 def _said(worker: subprocess.Popen, line: str) -> bool:
-    """Whether the worker says ``line`` on its stdout within PHASE_TIMEOUT (False if it ends first)."""
-    with selectors.DefaultSelector() as selector:
-        selector.register(worker.stdout, selectors.EVENT_READ)
-        if not selector.select(PHASE_TIMEOUT):
-            return False
+    """Whether the worker says ``line`` on its stdout within PHASE_TIMEOUT (False if it ends
+    first); without the time limit where pipes cannot be selected on (Windows)."""
+    try:
+        with selectors.DefaultSelector() as selector:
+            selector.register(worker.stdout, selectors.EVENT_READ)
+            if not selector.select(PHASE_TIMEOUT):
+                return False
+    except (OSError, ValueError):
+        pass
     return worker.stdout.readline().strip() == line
 
 
