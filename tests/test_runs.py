@@ -284,6 +284,17 @@ def _check_sweep(result, lengths):
             assert float(bp["value"].iloc[0]) == pytest.approx((np.pi / length) ** 2, rel=1e-8)
 
 
+def test_sweep_on_the_default_pool_reports_each_run(tmp_path, capsys):
+    """With progress, the default pool's sweep says on stderr how each run ended (the path that
+    `rodbvp sweep` and `rodbvp plots` take)."""
+    from rodbvp.runs import sweep
+
+    result = sweep(SWEEP_BASE, {"problem.length": [1.0, 1.2]}, tmp_path / "sweep", max_workers=1, progress=True)
+    _check_sweep(result, [1.0, 1.2])
+    lines = [line for line in capsys.readouterr().err.splitlines() if line.startswith("sweep run")]
+    assert len(lines) == 2 and all(line.endswith("done") for line in lines)
+
+
 def test_sweep_on_the_default_pool_keeps_the_others_when_one_fails(tmp_path):
     from rodbvp.runs import sweep
 

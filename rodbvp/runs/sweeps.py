@@ -205,8 +205,6 @@ def sweep(config: Mapping | Path | str, axes: Mapping[str, Sequence] | Sequence[
                           "status": "failed", "error": f"{type(error).__name__}: {error}", "points": 0}
             records.append(record)
             if progress:
-                import sys
-
                 state = "done" if record["status"] == "done" else f"FAILED: {record['error']}"
                 print(f"sweep run {index} ({len(records)}/{len(configs)}): {record.get('points', 0)} points, "
                       f"{state}", file=sys.stderr, flush=True)
