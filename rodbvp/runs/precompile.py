@@ -43,7 +43,7 @@ import numpy as np
 PHASE_TIMEOUT = 120.0
 #: What :func:`precompile_kernels` announces.
 ANNOUNCEMENT = ("first start on an empty kernel cache: compiling the kernels on two cores "
-                "(about 20-40 s; later starts load them)")
+                "(once: later starts load them)")
 #: What the two processes tell each other, each on a line of its own.
 EQUATIONS_DONE, CONDITIONS_DONE = "equations compiled", "conditions compiled"
 #: The elastica's compressive load and first-mode amplitude in the representative calls: a
