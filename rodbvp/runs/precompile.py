@@ -4,9 +4,10 @@ Every kernel is compiled by Numba with ``cache=True``: the first run on a machin
 them, later runs load them from the on-disk cache.  Numba compiles in the process that first
 calls a kernel, one kernel after another, on one core: a first ``rodbvp run`` of the README's
 config took 36.7-36.9 s on a 2-core machine here, nearly all of it compiling (Numba's compile
-events: 37.5 s of a 41.1 s run timed from inside, with the listener's overhead).  On a cold cache :func:`precompile_kernels` shares that
-work between the run's process and one worker process, each compiling a share into the shared
-cache, in two phases (the first run then took 21.2-21.9 s, its own compile events none):
+events: 37.5 s of a 41.1 s run timed from inside, with the listener's overhead).  On a cold
+cache :func:`precompile_kernels` shares that work between the run's process and one worker
+process, each compiling a share into the shared cache, in two phases (the first run then took
+21.2-21.9 s in the same minutes, its own compile events none):
 
 1. the run's process the end conditions' kernel, the block elimination and the Hermite
    interpolants (14.7 s of compilation there); the worker the equations' right-hand side,
@@ -20,9 +21,9 @@ cache, in two phases (the first run then took 21.2-21.9 s, its own compile event
 The run then finds every kernel it needs compiled or on disk.  The shares are representative
 calls on a small pinned elastica, not lists of signatures: the kernels' types do not depend
 on the rod's layout or size, so what these calls compile is what any run calls
-(tests/test_precompile.py: runs of five shipped configs after them compile nothing).  A warm cache (the
-index of the largest kernels current) starts no worker; where the cache cannot be read, or
-the worker fails, the kernels are compiled as the run calls them, as before.
+(tests/test_precompile.py: runs of five shipped configs after them compile nothing).  A warm
+cache (the index of the largest kernels current) starts no worker; where the cache cannot be
+read, or the worker fails, the kernels are compiled as the run calls them, as before.
 """
 
 from __future__ import annotations

@@ -68,7 +68,8 @@ class RunInterrupted(KeyboardInterrupt):
 
 
 def run_config(config: Path | str | Mapping, out: Path | str | None = None, progress: bool = True, *,
-               resume: bool = False, overwrite: bool = False, observers: Sequence = (), precompile: bool = False) -> Path:
+               resume: bool = False, overwrite: bool = False, observers: Sequence = (),
+               precompile: bool = False) -> Path:
     """Run a config: check it, compute branch 1 and the switches, write the tables, summary and
     figures.
 
