@@ -93,6 +93,9 @@ def precompile_kernels(force: bool = False, announce: TextIO | None = None) -> b
             _variational_share()
     except BrokenPipeError:  # the worker ended early: the run compiles what it did not
         pass
+    except BaseException:  # Ctrl-C or an error here: the worker is not waited for
+        worker.kill()
+        raise
     finally:
         try:
             worker.wait(PHASE_TIMEOUT)
