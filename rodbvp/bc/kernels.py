@@ -155,7 +155,7 @@ def evaluate_conditions(ya, yb, p, codes, exps, coefs, ccoef, quad,
     jp = np.zeros((k, p.shape[0]))
     n_inputs = N_INPUT + pcoefs.shape[0]
     work = _workspace(n_inputs)
-    S, dS, Fvec, dF = work[0], work[8], work[13], work[14]
+    S, dS, Fvec, dF = work[0], work[6], work[7], work[8]
     core = np.empty(N_CORE)
     f = np.empty(N_CORE)
     J = np.zeros((N_CORE, n_inputs))

@@ -15,7 +15,11 @@ F_1 = -S_2' - kappa_3 S_1 + kappa_1 S_3, F_2 = S_1' - kappa_3 S_2 + kappa_2 S_3,
 
 Every derivative is propagated forward through the same intermediate quantities
 (a hand-written forward mode over the six inputs kappa_1..3, S_1', S_2', nu), so the
-Jacobian is exact and costs about one more pass than the right-hand side.
+Jacobian is exact; each input's column is carried in scalars, and only what other kernels
+read is stored.  Measured at 2001 points (``evaluate_system`` with and without ``want_jac``,
+best of 7): the planar elastica's Jacobian (three carried inputs) 180-310 ns a point against
+its right-hand side's 60-90 ns (390-400 ns with the columns in arrays), Greenhill's rod in the
+material frame (12 states) 480-560 ns (550-660).
 
 Energy parameters p_k that enter the density linearly, F = F_fixed + sum_k p_k T_k(kappa)
 (:class:`rodbvp.energy.models.LinearParameter`, e.g. chi2 of ``eq:ABendEnDens``), are further
@@ -106,8 +110,7 @@ def _core_point(core, nu, exps, coefs, ccoef, quad, want_jac, work, f, J, pcoefs
     Returns (energy, T, W); the forward-mode arrays (S, dS, Fvec, dF, ...) stay in ``work`` for
     reuse by the reconstruction and the end conditions.
     """
-    (S, G, dG, u, v, tmp, dk, dP, dS, du, dT, dW, dA, Fvec, dF, powers, order,
-     Sp, Gp, dGp, Ep) = work
+    S, G, dG, u, v, tmp, dS, Fvec, dF, powers, order, Sp, Gp, dGp, Ep = work
     k1, k2, k3 = core[0], core[1], core[2]
     P1, P2 = core[3], core[4]
     quadratic = exps is None or quad[0] != 0.0  # exps is None: a quadratic energy, the else pruned
@@ -139,24 +142,28 @@ def _core_point(core, nu, exps, coefs, ccoef, quad, want_jac, work, f, J, pcoefs
                 dS[i, x] = 0.0
                 dF[i, x] = 0.0
             continue
-        dk[:, x] = 0.0
-        dP[:, x] = 0.0
-        if x < 3:
-            dk[x, x] = 1.0
-        elif x < 5:
-            dP[x - 3, x] = 1.0
+        # the input's own direction as scalars (the unit vector of a core input, zero for nu and
+        # the energy parameters): every column is computed in registers by the same arithmetic
+        # as with arrays, and only what other kernels read (dS, dF) and J are stored
+        dk0 = 1.0 if x == 0 else 0.0
+        dk1 = 1.0 if x == 1 else 0.0
+        dk2 = 1.0 if x == 2 else 0.0
+        dP0 = 1.0 if x == 3 else 0.0
+        dP1 = 1.0 if x == 4 else 0.0
         if x < N_INPUT:
-            for i in range(3):
-                dS[i, x] = G[i, 0] * dk[0, x] + G[i, 1] * dk[1, x] + G[i, 2] * dk[2, x]
+            dS0 = G[0, 0] * dk0 + G[0, 1] * dk1 + G[0, 2] * dk2
+            dS1 = G[1, 0] * dk0 + G[1, 1] * dk1 + G[1, 2] * dk2
+            dS2 = G[2, 0] * dk0 + G[2, 1] * dk1 + G[2, 2] * dk2
             # -(dG . dk) u (dG = 0 for a quadratic energy), and d(energy) = S . dk
             for i in range(3):
                 acc = 0.0
                 if not quadratic:
                     for j in range(3):
-                        for l in range(3):
-                            acc += dG[i, j, l] * dk[l, x] * u[j]
+                        acc += dG[i, j, 0] * dk0 * u[j]
+                        acc += dG[i, j, 1] * dk1 * u[j]
+                        acc += dG[i, j, 2] * dk2 * u[j]
                 tmp[i] = -acc
-            denergy = S[0] * dk[0, x] + S[1] * dk[1, x] + S[2] * dk[2, x]
+            denergy = S[0] * dk0 + S[1] * dk1 + S[2] * dk2
         else:
             # a linear energy parameter: dS = grad T_p, dG = Hessian of T_p, d(energy) = T_p
             row = x - N_INPUT
@@ -165,33 +172,34 @@ def _core_point(core, nu, exps, coefs, ccoef, quad, want_jac, work, f, J, pcoefs
             else:
                 Ep[0] = evaluate_energy_into(k1, k2, k3, exps, pcoefs[row], 0.0, Sp, Gp, dGp, False,
                                              powers, order)
+            dS0, dS1, dS2 = Sp[0], Sp[1], Sp[2]
             for i in range(3):
-                dS[i, x] = Sp[i]
                 tmp[i] = -(Gp[i, 0] * u[0] + Gp[i, 1] * u[1] + Gp[i, 2] * u[2])
             denergy = Ep[0]
-        dT[x] = dk[1, x] * S[0] + k2 * dS[0, x] - dk[0, x] * S[1] - k1 * dS[1, x]
+        dS[0, x], dS[1, x], dS[2, x] = dS0, dS1, dS2
+        dT = dk1 * S[0] + k2 * dS0 - dk0 * S[1] - k1 * dS1
         # du = G^{-1} (dv - dG u)
-        tmp[0] += dP[0, x]
-        tmp[1] += dP[1, x]
-        tmp[2] += dT[x]
+        tmp[0] += dP0
+        tmp[1] += dP1
+        tmp[2] += dT
         _apply3(inverse, tmp, v)
-        du[0, x], du[1, x], du[2, x] = v[0], v[1], v[2]
+        du0, du1, du2 = v[0], v[1], v[2]
         # dW = d(kappa.S - F) - dnu
-        dW[x] = (dk[0, x] * S[0] + dk[1, x] * S[1] + dk[2, x] * S[2]
-                 + k1 * dS[0, x] + k2 * dS[1, x] + k3 * dS[2, x] - denergy - (1.0 if x == NU else 0.0))
-        dA[x] = dW[x] + dk[2, x] * S[2] + k3 * dS[2, x]
-        J[0, x], J[1, x], J[2, x] = du[0, x], du[1, x], du[2, x]
-        J[3, x] = (dS[1, x] * u[2] + S[1] * du[2, x] + 2.0 * (dk[2, x] * P2 + k3 * dP[1, x])
-                   - du[1, x] * S[2] - u[1] * dS[2, x] - dk[1, x] * T - k2 * dT[x]
-                   - dk[0, x] * A - k1 * dA[x]
-                   + 2.0 * k3 * dk[2, x] * S[0] + k3 * k3 * dS[0, x])
-        J[4, x] = (-dS[0, x] * u[2] - S[0] * du[2, x] - 2.0 * (dk[2, x] * P1 + k3 * dP[0, x])
-                   + du[0, x] * S[2] + u[0] * dS[2, x] + dk[0, x] * T + k1 * dT[x]
-                   - dk[1, x] * A - k2 * dA[x]
-                   + 2.0 * k3 * dk[2, x] * S[1] + k3 * k3 * dS[1, x])
-        dF[0, x] = -dP[1, x] - dk[2, x] * S[0] - k3 * dS[0, x] + dk[0, x] * S[2] + k1 * dS[2, x]
-        dF[1, x] = dP[0, x] - dk[2, x] * S[1] - k3 * dS[1, x] + dk[1, x] * S[2] + k2 * dS[2, x]
-        dF[2, x] = -dW[x]
+        dW = (dk0 * S[0] + dk1 * S[1] + dk2 * S[2]
+              + k1 * dS0 + k2 * dS1 + k3 * dS2 - denergy - (1.0 if x == NU else 0.0))
+        dA = dW + dk2 * S[2] + k3 * dS2
+        J[0, x], J[1, x], J[2, x] = du0, du1, du2
+        J[3, x] = (dS1 * u[2] + S[1] * du2 + 2.0 * (dk2 * P2 + k3 * dP1)
+                   - du1 * S[2] - u[1] * dS2 - dk1 * T - k2 * dT
+                   - dk0 * A - k1 * dA
+                   + 2.0 * k3 * dk2 * S[0] + k3 * k3 * dS0)
+        J[4, x] = (-dS0 * u[2] - S[0] * du2 - 2.0 * (dk2 * P1 + k3 * dP0)
+                   + du0 * S[2] + u[0] * dS2 + dk0 * T + k1 * dT
+                   - dk1 * A - k2 * dA
+                   + 2.0 * k3 * dk2 * S[1] + k3 * k3 * dS1)
+        dF[0, x] = -dP1 - dk2 * S[0] - k3 * dS0 + dk0 * S[2] + k1 * dS2
+        dF[1, x] = dP0 - dk2 * S[1] - k3 * dS1 + dk1 * S[2] + k2 * dS2
+        dF[2, x] = -dW
     return energy, T, W
 
 
@@ -218,9 +226,7 @@ def _workspace(n_inputs):
     return (
         np.empty(3), np.empty((3, 3)), np.empty((3, 3, 3)),  # S, G, dG
         np.empty(3), np.empty(3), np.empty(3),  # u, v, tmp
-        np.empty((3, n_inputs)), np.empty((2, n_inputs)), np.empty((3, n_inputs)),  # dk, dP, dS
-        np.empty((3, n_inputs)), np.empty(n_inputs), np.empty(n_inputs),  # du, dT, dW
-        np.empty(n_inputs), np.empty(3), np.empty((3, n_inputs)),  # dA, Fvec, dF
+        np.empty((3, n_inputs)), np.empty(3), np.empty((3, n_inputs)),  # dS, Fvec, dF
         np.empty((3, MAX_EXPONENT + 1)), np.zeros(3, dtype=np.int64),  # energy scratch
         np.empty(3), np.empty((3, 3)), np.empty((3, 3, 3)), np.empty(1),  # a term set's S, G, dG, value
     )
@@ -355,7 +361,7 @@ def evaluate_system(y, nu, length, frame_rate, helical_rate, codes, exps, coefs,
     jac_y = np.zeros((n, n, m)) if want_jac is not None else np.zeros((n, n, 0))
     jac_p = np.zeros((n, 2 + n_linear, m)) if want_jac is not None else np.zeros((n, 2 + n_linear, 0))
     work = _workspace(n_inputs)
-    S, dS, Fvec, dF = work[0], work[8], work[13], work[14]
+    S, dS, Fvec, dF = work[0], work[6], work[7], work[8]
     core = np.empty(N_CORE)
     carried = np.empty(N_CORE, dtype=np.bool_)
     for i in range(N_CORE):
@@ -465,7 +471,7 @@ def observables(y, nu, codes, exps, coefs, ccoef, quad):
     # an int64 like evaluate_system's n_inputs: the literal N_INPUT alone compiled _workspace a
     # second time, 0.3 s of a cold start
     work = _workspace(N_INPUT + pcoefs.shape[0])
-    S, Fvec = work[0], work[13]
+    S, Fvec = work[0], work[7]
     core = np.empty(N_CORE)
     f = np.empty(N_CORE)
     J = np.zeros((N_CORE, N_INPUT))
