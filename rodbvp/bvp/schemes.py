@@ -175,11 +175,10 @@ def _jacobian_blocks(h, df_dy, df_dy_mid, df_dp, df_dp_mid):
 
 
 @njit(cache=True, error_model="numpy")
-def _mirk6_stage(y, f, f_stages, h, r, X, V):
-    """The states of MIRK6's stage ``r`` >= 2 on every interval (n, m - 1), from the nodal values
-    y, their f and the f of the interior stages before it (``f_stages[s - 2]``)."""
+def _mirk6_stage(y, f, f_stages, h, r, X, V, out):
+    """The states of MIRK6's stage ``r`` >= 2 on every interval into ``out`` (n, m - 1), from the
+    nodal values y, their f and the f of the interior stages before it (``f_stages[s - 2]``)."""
     n, m = y.shape
-    out = np.empty((n, m - 1))
     for row in range(n):
         for i in range(m - 1):
             value = (1.0 - V[r]) * y[row, i] + V[r] * y[row, i + 1]
@@ -187,7 +186,6 @@ def _mirk6_stage(y, f, f_stages, h, r, X, V):
             for s in range(2, r):
                 total += X[r, s] * f_stages[s - 2, row, i]
             out[row, i] = value + h[i] * total
-    return out
 
 
 @njit(cache=True, error_model="numpy")
@@ -354,6 +352,70 @@ def _quadrature(slopes, fs, weights, total):
     return out
 
 
+@njit(cache=True, error_model="numpy")
+def _copy_into(source, out):
+    """out[...] = source (2-D), element by element: a slice assignment compiles Numba's
+    shape-mismatch error formatting, seconds of every cold start."""
+    rows, cols = source.shape
+    for r in range(rows):
+        for c in range(cols):
+            out[r, c] = source[r, c]
+
+
+@njit(cache=True, error_model="numpy")
+def _lobatto_equations(y, h, bc, rhs):
+    """solve_bvp's collocation equations at the nodal states y with the end conditions' residual
+    bc, the right-hand sides from the compiled equations at their arguments ``rhs``: (residual,
+    f at the nodes, midpoint states, f there, interval residuals)."""
+    f = evaluate_system(y, *rhs, None)[0]
+    y_mid = _midpoint_states(y, f, h)
+    f_mid = evaluate_system(y_mid, *rhs, None)[0]
+    residual, col_res = _residual(y, f, f_mid, h, bc)
+    return residual, f, y_mid, f_mid, col_res
+
+
+@njit(cache=True, error_model="numpy")
+def _mirk6_equations(y, h, bc, rhs, X, V, B):
+    """MIRK6's collocation equations, as :func:`_lobatto_equations`: the interior stages 2, 3, 4
+    (``y_stages[r - 2]``) in order, each reading the right-hand sides of the stages before it."""
+    f = evaluate_system(y, *rhs, None)[0]
+    n, m = y.shape
+    y_stages = np.empty((B.size - 2, n, m - 1))
+    f_stages = np.empty_like(y_stages)
+    for r in range(2, B.size):
+        _mirk6_stage(y, f, f_stages, h, r, X, V, y_stages[r - 2])
+        _copy_into(evaluate_system(y_stages[r - 2], *rhs, None)[0], f_stages[r - 2])
+    residual, col_res = _mirk6_residual(y, f, f_stages, h, bc, B)
+    return residual, f, y_stages, f_stages, col_res
+
+
+@njit(cache=True)
+def _lobatto_jacobian(y, y_mid, h, columns, rhs):
+    """The interval blocks of solve_bvp's collocation (:func:`_jacobian_blocks`) at the nodal
+    states y and midpoint states y_mid, df/dy and df/dp of the unknowns (``columns``,
+    :func:`~rodbvp.bvp.problem.unknown_jacobian`) from the compiled equations at ``rhs``."""
+    _, df_dy, df_nl = evaluate_system(y, *rhs, True)
+    _, mid_y, mid_nl = evaluate_system(y_mid, *rhs, True)
+    return _jacobian_blocks(h, df_dy, mid_y, unknown_jacobian(df_nl, columns), unknown_jacobian(mid_nl, columns))
+
+
+@njit(cache=True)
+def _mirk6_jacobian(y, y_stages, h, columns, rhs, X, V, B):
+    """The interval blocks of MIRK6 (:func:`_mirk6_jacobian_blocks`) at the nodal states y and
+    the interior stages' states, as :func:`_lobatto_jacobian`."""
+    _, df_dy, df_nl = evaluate_system(y, *rhs, True)
+    stages, n, intervals = y_stages.shape
+    stage_y = np.empty((stages, n, n, intervals))
+    stage_p = np.empty((stages, n, columns.size, intervals))
+    for s in range(stages):
+        _, jac_y, jac_nl = evaluate_system(y_stages[s], *rhs, True)
+        jac_p = unknown_jacobian(jac_nl, columns)
+        for r in range(n):
+            _copy_into(jac_y[r], stage_y[s, r])
+            _copy_into(jac_p[r], stage_p[s, r])
+    return _mirk6_jacobian_blocks(h, df_dy, stage_y, unknown_jacobian(df_nl, columns), stage_p, X, V, B)
+
+
 @dataclass
 class CollocationJacobian:
     """The Jacobian of the collocation system by its blocks (the interval blocks D0, D1, P and
@@ -427,46 +489,33 @@ class CollocationSystem:
 
     def evaluate(self, y: np.ndarray, p: np.ndarray) -> CollocationState:
         """The equations at (y, p): at order 6 MIRK6's interior stages 2, 3, 4 (``y_stages[r - 2]``)
-        in order, each reading the right-hand sides of the stages before it.  The right-hand
-        sides come straight from the compiled kernel at the problem's
-        :meth:`~rodbvp.bvp.problem.BoundaryValueProblem.rhs_arguments`, prepared once for the
-        nodes and every stage (the problem's ``fun`` would prepare them anew for each); the nodal
-        states are checked against the layout as ``fun`` checks them."""
-        h, rhs = self.h, self.problem.rhs_arguments(p)
+        in order, each reading the right-hand sides of the stages before it.  The nodes and the
+        stages are evaluated in one compiled call (:func:`_mirk6_equations`,
+        :func:`_lobatto_equations`) at the problem's
+        :meth:`~rodbvp.bvp.problem.BoundaryValueProblem.rhs_arguments`, prepared once (a call
+        per stage cost more than the stages themselves on a 3-node mesh: 94-100 against 59-66
+        us an evaluation, 101 nodes 94-150 against 70-92); the nodal states are checked against
+        the layout as ``fun`` checks them."""
+        rhs = self.problem.rhs_arguments(p)
         y = self.problem.equations.states(y)
-        f = evaluate_system(y, *rhs, None)[0]
         bc = np.asarray(self.problem.bc(y[:, 0], y[:, -1], p), dtype=float)
         if self.order == SOLVE_BVP_ORDER:
-            y_stages = _midpoint_states(y, f, h)[None]
-            f_stages = evaluate_system(y_stages[0], *rhs, None)[0][None]
-            residual, col_res = _residual(y, f, f_stages[0], h, bc)
-            return CollocationState(residual, f, y_stages, f_stages, col_res)
-        n, m = y.shape
-        y_stages = np.empty((MIRK6_B.size - 2, n, m - 1))
-        f_stages = np.empty_like(y_stages)
-        for r in range(2, MIRK6_B.size):
-            y_stages[r - 2] = _mirk6_stage(y, f, f_stages, h, r, MIRK6_X, MIRK6_V)
-            f_stages[r - 2] = evaluate_system(y_stages[r - 2], *rhs, None)[0]
-        residual, col_res = _mirk6_residual(y, f, f_stages, h, bc, MIRK6_B)
-        return CollocationState(residual, f, y_stages, f_stages, col_res)
+            residual, f, y_mid, f_mid, col_res = _lobatto_equations(y, self.h, bc, rhs)
+            return CollocationState(residual, f, y_mid[None], f_mid[None], col_res)
+        return CollocationState(*_mirk6_equations(y, self.h, bc, rhs, MIRK6_X, MIRK6_V, MIRK6_B))
 
     def jacobian(self, y: np.ndarray, p: np.ndarray, state: CollocationState) -> CollocationJacobian:
-        """The Jacobian's blocks at (y, p), from the states of ``state`` (its evaluation there)."""
-        n, m = y.shape
-        stages = state.y_stages.shape[0]
+        """The Jacobian's blocks at (y, p), from the states of ``state`` (its evaluation there):
+        the equations' Jacobians at the nodes and stages and the blocks in one compiled call
+        (:func:`_mirk6_jacobian`, :func:`_lobatto_jacobian`)."""
         rhs, columns = self.problem.rhs_arguments(p, jacobian=True), self.problem.unknown_columns
-        _, df_dy, df_nl = evaluate_system(self.problem.equations.states(y), *rhs, True)
-        # the interior stages in one call: intervals of stage 0, then of stage 1, ...
-        _, inner_y, inner_nl = evaluate_system(np.concatenate(list(state.y_stages), axis=1), *rhs, True)
-        df_dp, inner_p = unknown_jacobian(df_nl, columns), unknown_jacobian(inner_nl, columns)
+        y = self.problem.equations.states(y)
+        if self.order == SOLVE_BVP_ORDER:
+            blocks = _lobatto_jacobian(y, state.y_stages[0], self.h, columns, rhs)
+        else:
+            blocks = _mirk6_jacobian(y, state.y_stages, self.h, columns, rhs, MIRK6_X, MIRK6_V, MIRK6_B)
         dbc_dya, dbc_dyb, dbc_dp = self.problem.bc_jac(y[:, 0], y[:, -1], p)
         contiguous = np.ascontiguousarray
-        if self.order == SOLVE_BVP_ORDER:
-            blocks = _jacobian_blocks(self.h, df_dy, inner_y, df_dp, inner_p)
-        else:
-            per_stage_y = contiguous(inner_y.reshape(n, n, stages, m - 1).transpose(2, 0, 1, 3))
-            per_stage_p = contiguous(inner_p.reshape(n, inner_p.shape[1], stages, m - 1).transpose(2, 0, 1, 3))
-            blocks = _mirk6_jacobian_blocks(self.h, df_dy, per_stage_y, df_dp, per_stage_p, MIRK6_X, MIRK6_V, MIRK6_B)
         return CollocationJacobian(*blocks, contiguous(dbc_dya), contiguous(dbc_dyb), contiguous(dbc_dp))
 
     def rms_residuals(self, y: np.ndarray, p: np.ndarray, state: CollocationState,
