@@ -265,13 +265,17 @@ class BoundaryValueProblem:
         (the collocation's residual and Jacobian, the solution's checks, its linearisation), 140
         of the 193 evaluations on bench_auto.py's straight elastica.
         """
+        return tuple(array.copy() for array in self._conditions(ya, yb, full))
+
+    def _conditions(self, ya: np.ndarray, yb: np.ndarray, full: np.ndarray):
+        """:meth:`evaluate_bc`'s arrays as kept (not copied: for callers that copy what they use)."""
         layout = self.equations.layout
         ends = [self.equations.states(y, ndim=1) for y in (ya, yb)]
         full = np.ascontiguousarray(full, dtype=np.float64)
         key = (ends[0].tobytes(), ends[1].tobytes(), full.tobytes())
         kept = self._last_conditions
         if kept is not None and kept[0] == key:
-            return tuple(array.copy() for array in kept[1])
+            return kept[1]
         rate = layout.helical_rate
         if rate != 0.0:
             turns = [_turn_about_z(layout, end, rate * full[1] * t) for end, t in zip(ends, (T_START, T_END))]
@@ -287,14 +291,14 @@ class BoundaryValueProblem:
             ja, jb = ja @ Ta, jb @ Tb
         # one assignment of the key with its values: a reader sees a consistent pair
         object.__setattr__(self, "_last_conditions", (key, (res, ja, jb, jp)))
-        return res.copy(), ja.copy(), jb.copy(), jp.copy()
+        return res, ja, jb, jp
 
     def bc(self, ya: np.ndarray, yb: np.ndarray, p: np.ndarray) -> np.ndarray:
-        return self.evaluate_bc(ya, yb, self.full_parameters(p))[0]
+        return self._conditions(ya, yb, self.full_parameters(p))[0].copy()
 
     def bc_jac(self, ya: np.ndarray, yb: np.ndarray, p: np.ndarray):
-        _, ja, jb, jp = self.evaluate_bc(ya, yb, self.full_parameters(p))
-        return ja, jb, jp[:, self._unknown_index]
+        _, ja, jb, jp = self._conditions(ya, yb, self.full_parameters(p))
+        return ja.copy(), jb.copy(), jp[:, self._unknown_index]
 
     def describe(self) -> str:
         """Human-readable summary: states, unknowns, conditions, gauges."""

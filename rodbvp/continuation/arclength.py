@@ -62,12 +62,19 @@ class ArclengthProblem:
         return float(self.direction @ (u - self.reference) - self.ds)
 
     def bc(self, ya, yb, p):
-        return np.append(self.extended.bc(ya, yb, p), self.condition(np.concatenate([ya, p])))
+        return _with_last(self.extended.bc(ya, yb, p), self.condition(np.concatenate([ya, p])))
 
     def bc_jac(self, ya, yb, p):
         ja, jb, jp = self.extended.bc_jac(ya, yb, p)
         n = ya.size
-        ja = np.vstack([ja, self.direction[:n]])
-        jb = np.vstack([jb, np.zeros(n)])
-        jp = np.vstack([jp, self.direction[n:]])
-        return ja, jb, jp
+        return _with_last(ja, self.direction[:n]), _with_last(jb, 0.0), _with_last(jp, self.direction[n:])
+
+
+def _with_last(rows: np.ndarray, last) -> np.ndarray:
+    """``rows`` (a vector or a matrix) with ``last`` appended as its last entry or row: one
+    allocation, where np.append and np.vstack cost 4-5 us each (the conditions are evaluated at
+    every Newton iteration)."""
+    out = np.empty((rows.shape[0] + 1, *rows.shape[1:]))
+    out[:-1] = rows
+    out[-1] = last
+    return out
