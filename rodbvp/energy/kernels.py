@@ -19,6 +19,12 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
+from rodbvp.kernel_cache import ensure_coherent
+
+# before any kernel here or in a module that calls these is loaded from Numba's cache: every
+# kernel that calls across files imports this module first (rodbvp.kernel_cache)
+ensure_coherent()
+
 #: Highest exponent of one curvature that the power table holds.
 MAX_EXPONENT = 8
 
