@@ -64,3 +64,11 @@ def test_the_fingerprint_is_in_every_directory_numba_caches_the_kernels_in(tmp_p
     assert len(holding) >= 2  # the end conditions' and the equations' kernels, in their folders' directories
     expected = kernel_cache.fingerprint(kernel_cache.kernel_sources(ROOT))
     assert all((directory / kernel_cache.MARKER).read_text() == expected for directory in holding)
+
+
+def test_every_cached_kernel_lives_in_a_kernel_package():
+    """A module with compiled, cached kernels outside KERNEL_PACKAGES would be left out of the
+    fingerprint, and its kernels could load stale."""
+    cached = {path.relative_to(ROOT).parts[0] for path in ROOT.rglob("*.py")
+              if any(line.startswith("@njit(cache=True") for line in path.read_text().splitlines())}
+    assert cached and cached <= set(kernel_cache.KERNEL_PACKAGES)
