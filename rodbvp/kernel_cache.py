@@ -23,8 +23,10 @@ import hashlib
 from functools import cache
 from pathlib import Path
 
-#: The subpackages whose modules hold compiled kernels (``njit(cache=True)``).
+#: The subpackages whose modules hold compiled kernels.
 KERNEL_PACKAGES = ("energy", "equations", "bc", "bvp")
+#: What marks a module that compiles kernels.
+KERNEL_DECORATOR = "@njit"
 #: The file, in each cache directory, that holds the fingerprint its kernels were compiled from.
 MARKER = "rodbvp-kernels.fingerprint"
 #: The suffixes of Numba's cache files (index and data).
@@ -32,8 +34,11 @@ CACHE_SUFFIXES = (".nbi", ".nbc")
 
 
 def kernel_sources(root: Path) -> list[Path]:
-    """The Python files of the kernel subpackages under the package directory ``root``."""
-    return sorted(path for package in KERNEL_PACKAGES for path in (root / package).glob("*.py"))
+    """The Python files of the kernel subpackages under the package directory ``root`` that
+    compile kernels (an edit of another module there, one with no compiled code, keeps the
+    cache)."""
+    return sorted(path for package in KERNEL_PACKAGES for path in (root / package).glob("*.py")
+                  if KERNEL_DECORATOR in path.read_text())
 
 
 def fingerprint(sources: list[Path]) -> str:

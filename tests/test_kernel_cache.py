@@ -22,7 +22,7 @@ def _tree(tmp_path: Path) -> tuple[list[Path], Path]:
         folder = tmp_path / package
         folder.mkdir()
         source = folder / f"{name}.py"
-        source.write_text(f"# {name}\n")
+        source.write_text(f"# {name}\n@njit\n")
         sources.append(source)
     cache = tmp_path / "cache"
     cache.mkdir()
@@ -45,7 +45,7 @@ def test_an_edit_of_any_kernel_source_removes_every_kernels_cache_files(tmp_path
     (cache / "kernels.f-10.py311.nbi").write_text("")
     assert kernel_cache.purge_stale(sources, directories) == []
     # the callee's file changes, not the caller's: the caller's cache goes too
-    sources[1].write_text("# schemes, edited\n")
+    sources[1].write_text("# schemes, edited\n@njit\n")
     assert [path.name for path in kernel_cache.purge_stale(sources, directories)] == ["kernels.f-10.py311.nbi"]
 
 
@@ -66,9 +66,10 @@ def test_the_fingerprint_is_in_every_directory_numba_caches_the_kernels_in(tmp_p
     assert all((directory / kernel_cache.MARKER).read_text() == expected for directory in holding)
 
 
-def test_every_cached_kernel_lives_in_a_kernel_package():
-    """A module with compiled, cached kernels outside KERNEL_PACKAGES would be left out of the
-    fingerprint, and its kernels could load stale."""
-    cached = {path.relative_to(ROOT).parts[0] for path in ROOT.rglob("*.py")
-              if any(line.startswith("@njit(cache=True") for line in path.read_text().splitlines())}
-    assert cached and cached <= set(kernel_cache.KERNEL_PACKAGES)
+def test_every_compiled_kernel_is_in_the_fingerprint():
+    """A module that compiles kernels outside KERNEL_PACKAGES, or that the fingerprint's
+    selection misses, would be left out of it, and the kernels built on its code could load
+    stale."""
+    compiling = {path for path in ROOT.rglob("*.py")
+                 if any(line.startswith("@njit") for line in path.read_text().splitlines())}
+    assert compiling and compiling <= set(kernel_cache.kernel_sources(ROOT))
