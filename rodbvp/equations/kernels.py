@@ -17,9 +17,10 @@ Every derivative is propagated forward through the same intermediate quantities
 (a hand-written forward mode over the six inputs kappa_1..3, S_1', S_2', nu), so the
 Jacobian is exact; each input's column is carried in scalars, and only what other kernels
 read is stored.  Measured at 2001 points (``evaluate_system`` with and without ``want_jac``,
-best of 7): the planar elastica's Jacobian (three carried inputs) 180-310 ns a point against
-its right-hand side's 60-90 ns (390-400 ns with the columns in arrays), Greenhill's rod in the
-material frame (12 states) 480-560 ns (550-660).
+best of 7, two alternations with the columns in arrays): the planar elastica's Jacobian (three
+carried inputs) 180-310 ns a point against 390-400 ns in arrays and its right-hand side's
+60-90 ns; Greenhill's rod in the material frame (12 states, the writes of a 12 x 12 Jacobian a
+point) 480-560 ns against 550-660, ranges that overlap.
 
 Energy parameters p_k that enter the density linearly, F = F_fixed + sum_k p_k T_k(kappa)
 (:class:`rodbvp.energy.models.LinearParameter`, e.g. chi2 of ``eq:ABendEnDens``), are further
