@@ -487,6 +487,12 @@ class CollocationSystem:
         self.h = np.diff(self.t)
         self.t_mid = self.t[:-1] + 0.5 * self.h
 
+    @property
+    def interior_stages(self) -> int:
+        """How many interior stages an interval has (``CollocationState.y_stages``): the
+        midpoint of solve_bvp's collocation, or MIRK6's stages 2, 3, 4."""
+        return 1 if self.order == SOLVE_BVP_ORDER else MIRK6_B.size - 2
+
     def evaluate(self, y: np.ndarray, p: np.ndarray) -> CollocationState:
         """The equations at (y, p): at order 6 MIRK6's interior stages 2, 3, 4 (``y_stages[r - 2]``)
         in order, each reading the right-hand sides of the stages before it.  The nodes and the

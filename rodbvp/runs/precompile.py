@@ -12,11 +12,15 @@ process, each compiling a share into the shared cache, in two phases (the first 
 1. the run's process the end conditions' kernel, the block elimination and the Hermite
    interpolants (14.7 s of compilation there); the worker the equations' right-hand side,
    Jacobian and observables (15.6 s), the largest kernels, which the rest need;
-2. once the other's first share is on disk (loaded, not compiled again): the worker one Newton
-   solve of the collocation equations (its stages, residual, Jacobian blocks, round-off
-   estimate, mesh residuals and checks), the run's process one linearisation (the
-   variational equations' Runge-Kutta kernel, their exponential on a constant state, the
-   recorded perturbations).
+2. once the other's first share is on disk (loaded, not compiled again): the run's process the
+   collocation's Jacobian blocks, the worker its equations (nodes, stages and residual), each
+   a compiled call that links the equations in (6.5 and 3.9 s on one core); then the worker
+   one linearisation (the variational equations' Runge-Kutta kernel, their exponential on a
+   constant state, the recorded perturbations) and, once the worker's collocation equations
+   are on disk, the run's process one Newton solve (its round-off estimate, mesh residuals and
+   checks).  With the Newton solve whole in the worker, as before the two collocation kernels
+   were compiled calls of their own, the run's process waited 8.4 s for it (a cold start in
+   slow minutes: 29.7 s of compiling there, 38.1 s in all).
 
 The run then finds every kernel it needs compiled or on disk.  The shares are representative
 calls on a small pinned elastica, not lists of signatures: the kernels' types do not depend
@@ -47,6 +51,7 @@ ANNOUNCEMENT = ("first start on an empty kernel cache: compiling the kernels on 
                 "(once: later starts load them)")
 #: What the two processes tell each other, each on a line of its own.
 EQUATIONS_DONE, CONDITIONS_DONE = "equations compiled", "conditions compiled"
+COLLOCATION_DONE = "collocation equations compiled"
 #: The elastica's compressive load and first-mode amplitude in the representative calls: a
 #: bent state, so that the linearisation takes its Runge-Kutta path (on the straight rod its
 #: coefficients are constant and it takes the exponential), and a straight one under the load.
@@ -90,7 +95,9 @@ def precompile_kernels(force: bool = False, announce: TextIO | None = None) -> b
         worker.stdin.write(CONDITIONS_DONE + "\n")
         worker.stdin.flush()
         if _said(worker, EQUATIONS_DONE):
-            _variational_share()
+            _jacobian_share()
+            if _said(worker, COLLOCATION_DONE):
+                _newton_share()
     except BrokenPipeError:  # the worker ended early: the run compiles what it did not
         pass
     except BaseException:  # Ctrl-C or an error here: the worker is not waited for
@@ -122,11 +129,13 @@ def _said(worker: subprocess.Popen, line: str) -> bool:
 
 def _worker() -> None:
     """The worker: the equations' share, then (once the run's process has its share on disk)
-    one Newton solve of the collocation equations."""
+    the collocation equations and one linearisation."""
     _equations_share()
     print(EQUATIONS_DONE, flush=True)
     if sys.stdin.readline().strip() == CONDITIONS_DONE:
         _collocation_share()
+        print(COLLOCATION_DONE, flush=True)
+        _variational_share()
 
 
 def _elastica(amplitude: float):
@@ -162,7 +171,29 @@ def _conditions_share() -> None:
 
 
 def _collocation_share() -> None:
-    """One Newton solve of the collocation equations, with its mesh residuals and checks."""
+    """The collocation equations (nodes, stages and residual in one compiled call)."""
+    from rodbvp.bvp.schemes import CollocationSystem
+
+    problem, (t, y, p) = _elastica(0.0)
+    CollocationSystem(problem, t).evaluate(y, p)
+
+
+def _jacobian_share() -> None:
+    """The collocation's Jacobian blocks, at stages laid on the nodes' states (their values do
+    not matter to what is compiled; the collocation equations that give the true ones are the
+    worker's share meanwhile)."""
+    from rodbvp.bvp.schemes import CollocationState, CollocationSystem
+
+    problem, (t, y, p) = _elastica(0.0)
+    system = CollocationSystem(problem, t)
+    stages = np.repeat(y[None, :, :-1], system.interior_stages, axis=0)
+    state = CollocationState(np.zeros(y.size + p.size), y, stages, stages, y[:, :-1])
+    system.jacobian(y, p, state)
+
+
+def _newton_share() -> None:
+    """One Newton solve of the collocation equations, with its round-off estimate, mesh
+    residuals and checks (the equations and Jacobian blocks loaded)."""
     from rodbvp.bvp.solve import solve
 
     problem, guess = _elastica(0.0)
