@@ -79,8 +79,9 @@ def precompile_kernels(force: bool = False, announce: TextIO | None = None) -> b
     """On a cold cache (or with ``force``), compile the kernels on two cores (module docstring);
     whether it did.  A line on the stream ``announce`` says so first (the run shows nothing
     else meanwhile).  The worker is ``python -m rodbvp.runs.precompile``, which says on its
-    stdout when its first share is on disk and reads on its stdin when the run's process has
-    its own there (a fresh interpreter: nothing of the caller's script is run again in it)."""
+    stdout when its first share and its collocation equations are on disk and reads on its
+    stdin when the run's process has its first share there (a fresh interpreter: nothing of
+    the caller's script is run again in it)."""
     if not (force or cache_is_cold()):
         return False
     if announce is not None:
