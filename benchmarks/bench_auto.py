@@ -276,12 +276,6 @@ class Run:
         return statistics.median(self.walls) if self.walls else float("nan")
 
 
-def paired_ratio(run: Run, reference: Run) -> float:
-    """The median of ``run``'s time over ``reference``'s, repeat by repeat (the two timed one
-    right after the other)."""
-    return statistics.median(run.ratios(reference))
-
-
 def _auto_branch(run: Run, result, name: str, total: float, wall: float) -> None:
     branch = result[0]
     run.times.append(total)
@@ -561,8 +555,10 @@ def main(argv: list[str] | None = None) -> int:
                 print(f"{label:<20}{a.time:7.3f}{a.steps:6d}{_fmt(ea):>9} |{'failed (below)':>24} |")
                 continue
             er = bp_error(r.bps, exact_bps[name]) if kind == "straight" else float("nan")
-            ratio = paired_ratio(r, a)
-            spreads.append(f"{label} {min(r.ratios(a)):.2f}-{max(r.ratios(a)):.2f} "
+            # the repeats' ratios, each of two runs timed one right after the other
+            ratios = r.ratios(a)
+            ratio = statistics.median(ratios)
+            spreads.append(f"{label} {min(ratios):.2f}-{max(ratios):.2f} "
                            f"(of the best times {min(r.times) / min(a.times):.2f})")
             per_step = ratio * max(a.steps, 1) / max(r.steps, 1)
             diff, interp, points = agreement(a, r)
