@@ -148,9 +148,8 @@ def _cmd_reference(args: argparse.Namespace) -> int:
 
 def _cmd_plots(args: argparse.Namespace) -> int:
     from rodbvp.plots.paper import regenerate
-    from rodbvp.runs.runner import ConfigError, RunError
-
     from rodbvp.runs.precompile import precompile_kernels
+    from rodbvp.runs.runner import ConfigError, RunError
 
     try:
         precompile_kernels(announce=None if args.quiet else sys.stderr)

@@ -42,8 +42,8 @@ from pathlib import Path
 from rodbvp.continuation.observers import Observer
 from rodbvp.runs.config import DEFAULT_OUTPUT_ROOT, Prepared, RunConfig, check_config, load_config, prepare
 from rodbvp.runs.output import FolderTables
-from rodbvp.runs.schema import ConfigError, toml_repr
 from rodbvp.runs.precompile import precompile_kernels
+from rodbvp.runs.schema import ConfigError, toml_repr
 from rodbvp.runs.state import DONE, PENDING, RUNNING, STATE_FILE, RunState, StateRecorder, Task
 
 #: Files and folders a run writes (the only ones --overwrite removes).

@@ -106,8 +106,8 @@ def run(args: argparse.Namespace) -> int:
     except TableArgumentError as error:
         print(f"rodbvp table: {error}", file=sys.stderr)
         return 2
-    from rodbvp.tables.critical_twists import critical_twist_table, to_markdown
     from rodbvp.runs.precompile import precompile_kernels
+    from rodbvp.tables.critical_twists import critical_twist_table, to_markdown
     from rodbvp.workers import process_pool
 
     out = options.pop("out")
