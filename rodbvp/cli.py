@@ -15,6 +15,7 @@ an option or an output folder that cannot be used (nothing computed), 130 interr
 from __future__ import annotations
 
 import argparse
+import gc
 import json
 import math
 import sys
@@ -258,5 +259,17 @@ def main(argv: Sequence[str] | None = None) -> int:
         return 0
 
 
+def console() -> None:
+    """The ``rodbvp`` console script: :func:`main`, then the interpreter's exit with the cyclic
+    garbage collector's objects frozen (``gc.freeze``).  Tearing the modules down otherwise runs
+    the collector over the millions of objects that NumPy, SciPy, Numba, pandas and matplotlib
+    leave, pass after pass: 0.55-0.70 s of exit after a warm ``rodbvp run`` here, 0.08 s
+    frozen.  Everything is still freed and every exit handler runs; only cycles are left to the
+    process's end.  (Not in :func:`main`, which tests call in-process.)"""
+    status = main()
+    gc.freeze()
+    sys.exit(status)
+
+
 if __name__ == "__main__":
-    sys.exit(main())
+    console()

@@ -61,3 +61,15 @@ def test_console_script_runs():
     out = subprocess.run([sys.executable, "-m", "rodbvp.cli", "helix", "--alpha", "0.6", "--s3", "1.0",
                           "--json"], capture_output=True, text=True, check=True).stdout
     assert json.loads(out)["residual_relative"] <= 1e-12
+
+
+def test_console_script_exits_with_the_commands_status():
+    """The installed ``rodbvp`` is :func:`rodbvp.cli.console` (main, then a frozen collector at
+    exit), and its exit status is the command's."""
+    from importlib.metadata import entry_points
+
+    (script,) = entry_points(group="console_scripts", name="rodbvp")
+    assert script.value == "rodbvp.cli:console"
+    refused = subprocess.run([sys.executable, "-m", "rodbvp.cli", "helix", "--alpha", "2.0", "--s3", "0"],
+                             capture_output=True, text=True)
+    assert refused.returncode == 2 and "alpha" in refused.stderr
