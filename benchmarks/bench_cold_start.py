@@ -2,10 +2,11 @@
 cores first (rodbvp.runs.precompile, what ``rodbvp run`` does) against compiled one after
 another as the run calls them (the baseline), in the same invocation.
 
-Each run is a fresh interpreter with an empty cache of its own (NUMBA_CACHE_DIR), timed from
-its start to its end (imports, compilation, the run, its tables and figures); the two ways
-alternate, so that both see the machine at the same speed, and the ratio is the median of the
-repeats' paired ratios.  A warm run (the cache the last parallel one left) is timed too.
+Each run is a fresh interpreter with an empty cache of its own (NUMBA_CACHE_DIR), run as
+``rodbvp run`` runs it and timed from its start to its end (imports, compilation, the run, its
+tables and figures, the exit); the two ways alternate, so that both see the machine at the
+same speed, and the ratio is the median of the repeats' paired ratios.  A warm run (the cache
+the last parallel one left) is timed too.
 
     python benchmarks/bench_cold_start.py [--repeat 2]
 """
@@ -23,9 +24,15 @@ from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
 CONFIG = ROOT / "continuation_runs" / "elastica_pinned.toml"
+#: One run as ``rodbvp run CONFIG --out OUT --quiet`` runs it (the console script, its exit
+#: included); the baseline with the two-core precompile switched off.
 RUN = ("import sys\n"
-       "from rodbvp.runs.runner import run_config\n"
-       "run_config(sys.argv[1], out=sys.argv[2], progress=False, precompile=sys.argv[3] == 'parallel')\n")
+       "import rodbvp.runs.runner as runner\n"
+       "if sys.argv[3] == 'serial':\n"
+       "    runner.precompile_kernels = lambda **options: False\n"
+       "from rodbvp.cli import console\n"
+       "sys.argv = ['rodbvp', 'run', sys.argv[1], '--out', sys.argv[2], '--quiet']\n"
+       "console()\n")
 
 
 def timed_run(cache: Path, out: Path, mode: str) -> float:
