@@ -1,0 +1,143 @@
+"""The shooting matrix from the collocation's own Jacobian, against linearize's Runge-Kutta one
+(issue 12, item 3: tangents and BP tests from the factored collocation Jacobian instead of a
+Runge-Kutta solution of the variational equations at every point) -- a study for that design,
+measured on bench_auto.py's buckled branches before it is built.
+
+At a converged collocation solution the Jacobian's interval blocks D0_i X_i + D1_i X_i+1 +
+P_i dp = 0 (:class:`rodbvp.bvp.schemes.CollocationJacobian`) are the collocation scheme applied
+to the variational equations, so X_i+1 = -D1_i^-1 (D0_i X_i + P_i [0 I]) from X_0 = [I 0] is
+their discrete propagator, of the scheme's order, and [Ba + Bb X_y, Bb X_p + Bp] the discrete
+shooting matrix (what :func:`rodbvp.bvp.linearized.linearize` forms from its Runge-Kutta X).
+Printed per branch, over its stored points:
+
+* the relative difference of the two matrices, beside linearize's own truncation estimate
+  (relative to the matrix's largest entry);
+* the BP test sign(det A) sigma_min(A) of the bordered matrix from each, and the located BP of
+  the branch with the root of each test between the stored points on either side (secant);
+* the cost of each at the middle point: linearize (at the branch's variational steps, with and
+  without the recorded solution), the collocation blocks evaluated afresh, and the propagation
+  (compiled here, one LAPACK solve per interval).
+
+The first point of a switched branch is the straight rod's BP on its 3-node mesh, where two
+intervals cannot resolve the bifurcation mode: there the propagator is off at the 1e-5 level,
+which is why constant states keep the exact exponential (linearize does).
+
+    python benchmarks/bench_propagator.py
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+import timeit
+from pathlib import Path
+
+import numpy as np
+from numba import njit
+
+from rodbvp.bvp.linearized import linearize
+from rodbvp.bvp.schemes import CollocationSystem
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+import bench_auto  # noqa: E402  (the branches)
+
+#: Timing: the best of REPEAT runs of NUMBER calls each.
+REPEAT, NUMBER = 7, 20
+#: Stored points listed per branch (evenly spread), besides the labelled ones.
+LISTED = 12
+
+
+@njit(cache=False)
+def propagate(D0: np.ndarray, D1: np.ndarray, P: np.ndarray) -> np.ndarray:
+    """X_m (n, n + k) of the collocation's discrete propagator (module docstring)."""
+    intervals, n, k = P.shape
+    X = np.zeros((n, n + k))
+    for i in range(n):
+        X[i, i] = 1.0
+    rhs = np.empty((n, n + k))
+    for i in range(intervals):
+        rhs[:, :] = D0[i] @ X
+        rhs[:, n:] += P[i]
+        X = np.ascontiguousarray(-np.linalg.solve(D1[i], rhs))
+    return X
+
+
+def collocation_matrix(solution) -> np.ndarray:
+    """The discrete shooting matrix of ``solution`` on its own mesh."""
+    system = CollocationSystem(solution.problem, solution.t)
+    jacobian = system.jacobian(solution.y, solution.p, system.evaluate(solution.y, solution.p))
+    n = jacobian.D0.shape[1]
+    X = propagate(jacobian.D0, jacobian.D1, jacobian.P)
+    return np.hstack([jacobian.Ba + jacobian.Bb @ X[:, :n], jacobian.Bb @ X[:, n:] + jacobian.Bp])
+
+
+def bp_test(matrix: np.ndarray, weights: np.ndarray, previous: np.ndarray) -> float:
+    """sign(det A) sigma_min(A) of the bordered scaled matrix (as rodbvp.continuation.analysis)."""
+    scaled = matrix / weights
+    tangent = np.linalg.svd(scaled)[2][-1]
+    tangent = tangent * np.sign(tangent @ previous or 1.0)
+    bordered = np.vstack([scaled, tangent])
+    return float(np.linalg.slogdet(bordered)[0] * np.linalg.svd(bordered, compute_uv=False)[-1])
+
+
+def best_ms(call) -> float:
+    return min(timeit.repeat(call, number=NUMBER, repeat=REPEAT)) / NUMBER * 1e3
+
+
+def study(name: str) -> None:
+    engine, guess, buckled = getattr(bench_auto, f"rodbvp_{name}")(bench_auto.accuracy_settings(None))
+    straight = engine.run(engine.start_point(guess))
+    engine.settings = buckled
+    branch = bench_auto._switched(engine, straight)
+    weights, steps = branch.scales.weights, engine.settings.variational_steps
+    rows = []
+    for point in branch.points:
+        runge_kutta = linearize(point.solution, steps=steps)
+        discrete = collocation_matrix(point.solution)
+        size = np.abs(runge_kutta.matrix).max()
+        rows.append((point.parameter, point.solution.t.size,
+                     np.linalg.norm(discrete - runge_kutta.matrix) / np.linalg.norm(runge_kutta.matrix),
+                     np.abs(runge_kutta.truncation).max() / size,
+                     bp_test(runge_kutta.matrix, weights, point.tangent), bp_test(discrete, weights, point.tangent),
+                     point.type))
+    print(f"{name}, buckled branch: {len(rows)} stored points, variational steps {steps}")
+    print(f"  {'parameter':>11} {'nodes':>5}  {'|Md - Mrk|/|M|':>14}  {'RK4 trunc.':>10}  {'BP test RK4':>13}  "
+          f"{'BP test coll.':>13}  type")
+    listed = sorted(set(range(0, len(rows), max(1, len(rows) // LISTED))) | {i for i, r in enumerate(rows) if r[6]})
+    for i in listed:
+        value, nodes, difference, truncation, test_rk, test_d, kind = rows[i]
+        print(f"  {value:11.6f} {nodes:5d}  {difference:14.2e}  {truncation:10.2e}  {test_rk:+13.6e}  "
+              f"{test_d:+13.6e}  {kind}")
+    located = [r[0] for r in rows if r[6] == "BP"]
+    for which, column in (("RK4", 4), ("collocation", 5)):
+        roots = [rows[i][0] - rows[i][column] * (rows[i + 1][0] - rows[i][0]) / (rows[i + 1][column] - rows[i][column])
+                 for i in range(len(rows) - 1) if rows[i][column] * rows[i + 1][column] < 0]
+        print(f"  sign changes of the {which} BP test between stored points (secant): "
+              f"{', '.join(f'{r:.10f}' for r in roots) or 'none'}")
+    if located:
+        print(f"  located BP of the branch: {', '.join(f'{v:.10f}' for v in located)}")
+    middle = branch.points[len(branch.points) // 2].solution
+    system = CollocationSystem(middle.problem, middle.t)
+    jacobian = system.jacobian(middle.y, middle.p, system.evaluate(middle.y, middle.p))
+    costs = {"linearize (RK4 + Richardson)": best_ms(lambda: linearize(middle, steps=steps)),
+             "linearize, recorded": best_ms(lambda: linearize(middle, steps=steps, record=True)),
+             "collocation blocks afresh": best_ms(lambda: system.jacobian(middle.y, middle.p,
+                                                                          system.evaluate(middle.y, middle.p))),
+             "propagation (compiled)": best_ms(lambda: propagate(jacobian.D0, jacobian.D1, jacobian.P))}
+    print(f"  cost at the middle point ({middle.t.size} nodes, {middle.y.shape[0]} states), best of {REPEAT}: "
+          + "; ".join(f"{label} {ms:.3f} ms" for label, ms in costs.items()))
+    runge_kutta, propagation = costs["linearize (RK4 + Richardson)"], costs["propagation (compiled)"]
+    afresh = costs["collocation blocks afresh"] + propagation
+    print(f"  ratios to linearize: blocks afresh + propagation {afresh / runge_kutta:.2f}, "
+          f"propagation alone (blocks reused from Newton) {propagation / runge_kutta:.2f}")
+
+
+def main(argv: list[str] | None = None) -> int:
+    argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter).parse_args(argv)
+    for name in ("elastica", "greenhill"):
+        study(name)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
