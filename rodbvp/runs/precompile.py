@@ -3,11 +3,12 @@
 Every kernel is compiled by Numba with ``cache=True``: the first run on a machine compiles
 them, later runs load them from the on-disk cache.  Numba compiles in the process that first
 calls a kernel, one kernel after another, on one core: a first ``rodbvp run`` of the README's
-config took 36.7-36.9 s on a 2-core machine here, nearly all of it compiling (Numba's compile
-events: 37.5 s of a 41.1 s run timed from inside, with the listener's overhead).  On a cold
-cache :func:`precompile_kernels` shares that work between the run's process and one worker
-process, each compiling a share into the shared cache, in two phases (the first run then took
-21.2-21.9 s in the same minutes, its own compile events none):
+config took 48.8-50.6 s on a 2-core machine here, nearly all of it compiling (every share
+below compiled in one process: 54.5 s of Numba compiling in 55.7 s, in slower minutes).  On a
+cold cache :func:`precompile_kernels` shares that work between the run's process and one
+worker process, each compiling a share into the shared cache, in two phases (the first run
+then took 27.6-28.7 s in the same minutes, its own compile events none;
+``benchmarks/bench_cold_start.py``):
 
 1. the run's process the end conditions' kernel, the block elimination and the Hermite
    interpolants (14.7 s of compilation there); the worker the equations' right-hand side,
