@@ -10,17 +10,20 @@ their discrete propagator, of the scheme's order, and [Ba + Bb X_y, Bb X_p + Bp]
 shooting matrix (what :func:`rodbvp.bvp.linearized.linearize` forms from its Runge-Kutta X).
 Printed per branch, over its stored points:
 
-* the relative difference of the two matrices, beside linearize's own truncation estimate
-  (relative to the matrix's largest entry);
+* the error of each matrix against a reference, linearize at REFERENCE_STEPS (extrapolated
+  with half as many), relative to its norm, beside linearize's own truncation estimate (an
+  upper bound, orders above its extrapolated error) relative to the matrix's largest entry;
 * the BP test sign(det A) sigma_min(A) of the bordered matrix from each, and the located BP of
   the branch with the root of each test between the stored points on either side (secant);
 * the cost of each at the middle point: linearize (at the branch's variational steps, with and
   without the recorded solution), the collocation blocks evaluated afresh, and the propagation
   (compiled here, one LAPACK solve per interval).
 
-The first point of a switched branch is the straight rod's BP on its 3-node mesh, where two
-intervals cannot resolve the bifurcation mode: there the propagator is off at the 1e-5 level,
-which is why constant states keep the exact exponential (linearize does).
+The collocation propagator is as accurate as the collocation of the variational equations on
+the solution's mesh, which is refined for the solution, not for them: where the branch bends
+the rod far, it errs orders above the Runge-Kutta one.  The first point of a switched branch is
+the straight rod's BP on its coarse mesh, where two intervals cannot resolve the bifurcation
+mode at all; constant states keep the exact exponential there (linearize does).
 
     python benchmarks/bench_propagator.py
 """
@@ -45,6 +48,8 @@ import bench_auto  # noqa: E402  (the branches)
 REPEAT, NUMBER = 7, 20
 #: Stored points listed per branch (evenly spread), besides the labelled ones.
 LISTED = 12
+#: Runge-Kutta steps of the reference shooting matrix (16 times the continuation's default).
+REFERENCE_STEPS = 16000
 
 
 @njit(cache=False)
@@ -92,24 +97,26 @@ def study(name: str) -> None:
     weights, steps = branch.scales.weights, engine.settings.variational_steps
     rows = []
     for point in branch.points:
+        reference = linearize(point.solution, steps=REFERENCE_STEPS).matrix
         runge_kutta = linearize(point.solution, steps=steps)
         discrete = collocation_matrix(point.solution)
-        size = np.abs(runge_kutta.matrix).max()
-        rows.append((point.parameter, point.solution.t.size,
-                     np.linalg.norm(discrete - runge_kutta.matrix) / np.linalg.norm(runge_kutta.matrix),
-                     np.abs(runge_kutta.truncation).max() / size,
+        norm = np.linalg.norm(reference)
+        rows.append((point.parameter, point.solution.t.size, np.linalg.norm(runge_kutta.matrix - reference) / norm,
+                     np.linalg.norm(discrete - reference) / norm,
+                     np.abs(runge_kutta.truncation).max() / np.abs(runge_kutta.matrix).max(),
                      bp_test(runge_kutta.matrix, weights, point.tangent), bp_test(discrete, weights, point.tangent),
                      point.type))
-    print(f"{name}, buckled branch: {len(rows)} stored points, variational steps {steps}")
-    print(f"  {'parameter':>11} {'nodes':>5}  {'|Md - Mrk|/|M|':>14}  {'RK4 trunc.':>10}  {'BP test RK4':>13}  "
-          f"{'BP test coll.':>13}  type")
-    listed = sorted(set(range(0, len(rows), max(1, len(rows) // LISTED))) | {i for i, r in enumerate(rows) if r[6]})
+    print(f"{name}, buckled branch: {len(rows)} stored points, variational steps {steps}; errors against "
+          f"{REFERENCE_STEPS} steps")
+    print(f"  {'parameter':>11} {'nodes':>5}  {'RK4 error':>10}  {'coll. error':>11}  {'RK4 estimate':>12}  "
+          f"{'BP test RK4':>13}  {'BP test coll.':>13}  type")
+    listed = sorted(set(range(0, len(rows), max(1, len(rows) // LISTED))) | {i for i, r in enumerate(rows) if r[7]})
     for i in listed:
-        value, nodes, difference, truncation, test_rk, test_d, kind = rows[i]
-        print(f"  {value:11.6f} {nodes:5d}  {difference:14.2e}  {truncation:10.2e}  {test_rk:+13.6e}  "
+        value, nodes, error_rk, error_d, estimate, test_rk, test_d, kind = rows[i]
+        print(f"  {value:11.6f} {nodes:5d}  {error_rk:10.2e}  {error_d:11.2e}  {estimate:12.2e}  {test_rk:+13.6e}  "
               f"{test_d:+13.6e}  {kind}")
-    located = [r[0] for r in rows if r[6] == "BP"]
-    for which, column in (("RK4", 4), ("collocation", 5)):
+    located = [r[0] for r in rows if r[7] == "BP"]
+    for which, column in (("RK4", 5), ("collocation", 6)):
         roots = [rows[i][0] - rows[i][column] * (rows[i + 1][0] - rows[i][0]) / (rows[i + 1][column] - rows[i][column])
                  for i in range(len(rows) - 1) if rows[i][column] * rows[i + 1][column] < 0]
         print(f"  sign changes of the {which} BP test between stored points (secant): "
