@@ -13,6 +13,10 @@ Printed per branch, over its stored points:
 * the error of each matrix against a reference, linearize at REFERENCE_STEPS (extrapolated
   with half as many), relative to its norm, beside linearize's own truncation estimate (an
   upper bound, orders above its extrapolated error) relative to the matrix's largest entry;
+* for the collocation propagator, the estimate an implementation could use -- its difference
+  from the propagator on the error estimate's coarser meshes
+  (:func:`rodbvp.continuation.accuracy.coarse_meshes`, the states sampled there) over
+  2^order - 1 -- and the error of its Richardson extrapolation with the first of them;
 * the BP test sign(det A) sigma_min(A) of the bordered matrix from each, and the located BP of
   the branch with the root of each test between the stored points on either side (secant);
 * the cost of each at the middle point: linearize (at the branch's variational steps, with and
@@ -34,12 +38,15 @@ import argparse
 import sys
 import timeit
 from pathlib import Path
+from typing import NamedTuple
 
 import numpy as np
 from numba import njit
 
 from rodbvp.bvp.linearized import linearize
 from rodbvp.bvp.schemes import CollocationSystem
+from rodbvp.bvp.solve import Solution
+from rodbvp.continuation.accuracy import coarse_meshes
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 import bench_auto  # noqa: E402  (the branches)
@@ -76,6 +83,28 @@ def collocation_matrix(solution) -> np.ndarray:
     return np.hstack([jacobian.Ba + jacobian.Bb @ X[:, :n], jacobian.Bb @ X[:, n:] + jacobian.Bp])
 
 
+def coarse_matrices(solution) -> list[np.ndarray]:
+    """The discrete shooting matrices on the error estimate's coarser meshes (the states of
+    ``solution`` sampled there)."""
+    return [collocation_matrix(Solution(solution.problem, mesh, solution(mesh), solution.p))
+            for mesh in coarse_meshes(solution.t)]
+
+
+class Row(NamedTuple):
+    """One stored point's numbers (module docstring)."""
+
+    parameter: float
+    nodes: int
+    error_rk: float
+    error_collocation: float
+    estimate_rk: float
+    estimate_collocation: float
+    error_extrapolated: float
+    test_rk: float
+    test_collocation: float
+    kind: str
+
+
 def bp_test(matrix: np.ndarray, weights: np.ndarray, previous: np.ndarray) -> float:
     """sign(det A) sigma_min(A) of the bordered scaled matrix (as rodbvp.continuation.analysis)."""
     scaled = matrix / weights
@@ -95,30 +124,35 @@ def study(name: str) -> None:
     engine.settings = buckled
     branch = bench_auto._switched(engine, straight)
     weights, steps = branch.scales.weights, engine.settings.variational_steps
+    divisor = 2.0 ** branch.points[-1].solution.problem.collocation_order - 1.0
     rows = []
     for point in branch.points:
         reference = linearize(point.solution, steps=REFERENCE_STEPS).matrix
         runge_kutta = linearize(point.solution, steps=steps)
         discrete = collocation_matrix(point.solution)
+        coarse = coarse_matrices(point.solution)
         norm = np.linalg.norm(reference)
-        rows.append((point.parameter, point.solution.t.size, np.linalg.norm(runge_kutta.matrix - reference) / norm,
-                     np.linalg.norm(discrete - reference) / norm,
-                     np.abs(runge_kutta.truncation).max() / np.abs(runge_kutta.matrix).max(),
-                     bp_test(runge_kutta.matrix, weights, point.tangent), bp_test(discrete, weights, point.tangent),
-                     point.type))
+        extrapolated = discrete + (discrete - coarse[0]) / divisor
+        rows.append(Row(point.parameter, point.solution.t.size, np.linalg.norm(runge_kutta.matrix - reference) / norm,
+                        np.linalg.norm(discrete - reference) / norm,
+                        np.abs(runge_kutta.truncation).max() / np.abs(runge_kutta.matrix).max(),
+                        max(np.linalg.norm(discrete - c) for c in coarse) / divisor / norm,
+                        np.linalg.norm(extrapolated - reference) / norm,
+                        bp_test(runge_kutta.matrix, weights, point.tangent), bp_test(discrete, weights, point.tangent),
+                        point.type))
     print(f"{name}, buckled branch: {len(rows)} stored points, variational steps {steps}; errors against "
           f"{REFERENCE_STEPS} steps")
-    print(f"  {'parameter':>11} {'nodes':>5}  {'RK4 error':>10}  {'coll. error':>11}  {'RK4 estimate':>12}  "
-          f"{'BP test RK4':>13}  {'BP test coll.':>13}  type")
-    listed = sorted(set(range(0, len(rows), max(1, len(rows) // LISTED))) | {i for i, r in enumerate(rows) if r[7]})
-    for i in listed:
-        value, nodes, error_rk, error_d, estimate, test_rk, test_d, kind = rows[i]
-        print(f"  {value:11.6f} {nodes:5d}  {error_rk:10.2e}  {error_d:11.2e}  {estimate:12.2e}  {test_rk:+13.6e}  "
-              f"{test_d:+13.6e}  {kind}")
-    located = [r[0] for r in rows if r[7] == "BP"]
-    for which, column in (("RK4", 5), ("collocation", 6)):
-        roots = [rows[i][0] - rows[i][column] * (rows[i + 1][0] - rows[i][0]) / (rows[i + 1][column] - rows[i][column])
-                 for i in range(len(rows) - 1) if rows[i][column] * rows[i + 1][column] < 0]
+    print(f"  {'parameter':>11} {'nodes':>5}  {'RK4 error':>10}  {'RK4 estim.':>10}  {'coll. error':>11}  "
+          f"{'coll. estim.':>12}  {'extrap. err.':>12}  {'BP test RK4':>13}  {'BP test coll.':>13}  type")
+    listed = sorted(set(range(0, len(rows), max(1, len(rows) // LISTED))) | {i for i, r in enumerate(rows) if r.kind})
+    for row in (rows[i] for i in listed):
+        print(f"  {row.parameter:11.6f} {row.nodes:5d}  {row.error_rk:10.2e}  {row.estimate_rk:10.2e}  "
+              f"{row.error_collocation:11.2e}  {row.estimate_collocation:12.2e}  {row.error_extrapolated:12.2e}  "
+              f"{row.test_rk:+13.6e}  {row.test_collocation:+13.6e}  {row.kind}")
+    located = [r.parameter for r in rows if r.kind == "BP"]
+    for which, test in (("RK4", "test_rk"), ("collocation", "test_collocation")):
+        values = [(r.parameter, getattr(r, test)) for r in rows]
+        roots = [x0 - f0 * (x1 - x0) / (f1 - f0) for (x0, f0), (x1, f1) in zip(values, values[1:]) if f0 * f1 < 0]
         print(f"  sign changes of the {which} BP test between stored points (secant): "
               f"{', '.join(f'{r:.10f}' for r in roots) or 'none'}")
     if located:
