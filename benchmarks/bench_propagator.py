@@ -47,6 +47,7 @@ from rodbvp.bvp.linearized import linearize
 from rodbvp.bvp.schemes import CollocationSystem
 from rodbvp.bvp.solve import Solution
 from rodbvp.continuation.accuracy import coarse_meshes
+from rodbvp.continuation.analysis import bordered_tests, oriented
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 import bench_auto  # noqa: E402  (the branches)
@@ -106,12 +107,11 @@ class Row(NamedTuple):
 
 
 def bp_test(matrix: np.ndarray, weights: np.ndarray, previous: np.ndarray) -> float:
-    """sign(det A) sigma_min(A) of the bordered scaled matrix (as rodbvp.continuation.analysis)."""
+    """sign(det A) sigma_min(A) of the bordered scaled matrix, bordered by its null vector oriented
+    along ``previous`` (rodbvp.continuation.analysis, away from a kernel)."""
     scaled = matrix / weights
-    tangent = np.linalg.svd(scaled)[2][-1]
-    tangent = tangent * np.sign(tangent @ previous or 1.0)
-    bordered = np.vstack([scaled, tangent])
-    return float(np.linalg.slogdet(bordered)[0] * np.linalg.svd(bordered, compute_uv=False)[-1])
+    sign, _, sigma = bordered_tests(scaled, oriented(np.linalg.svd(scaled)[2][-1], previous))
+    return float(sign * sigma[-1])
 
 
 def best_ms(call) -> float:

@@ -106,12 +106,18 @@ def analyse(solution: Solution, scales: BranchScales, variational_steps: int,
         tangent = kernel_tangent(vt, dimension, reference)
     else:
         tangent = oriented(vt[-1], previous_tangent, orientation)
-    bordered = np.vstack([scaled, tangent])
-    sign, log_det = np.linalg.slogdet(bordered)
-    sigma = np.linalg.svd(bordered, compute_uv=False)
+    sign, log_det, sigma = bordered_tests(scaled, tangent)
     values = {name: float(fn(solution)) for name, fn in (events or {}).items()}
     return Point(solution, tangent, float(sign * sigma[-1]), sigma, float(log_det), events=values,
                  linearization=lin)
+
+
+def bordered_tests(scaled: np.ndarray, tangent: np.ndarray) -> tuple[float, float, np.ndarray]:
+    """sign(det A), log |det A| and the singular values of the bordered matrix A = [scaled;
+    tangent] (module docstring): the BP test is sign(det A) sigma_min(A)."""
+    bordered = np.vstack([scaled, tangent])
+    sign, log_det = np.linalg.slogdet(bordered)
+    return sign, log_det, np.linalg.svd(bordered, compute_uv=False)
 
 
 def null_space(point: Point, scales: BranchScales, dimension: int | None = None) -> np.ndarray:
