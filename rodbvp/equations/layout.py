@@ -127,11 +127,17 @@ class StateLayout:
         """Number of states."""
         return len(self.names)
 
+    @cached_property
+    def _rows(self) -> dict[str, int]:
+        """Row by state name (made once: the exact states of a branch are put in its layout
+        row by row at every corrector)."""
+        return {name: row for row, name in enumerate(self.names)}
+
     def row(self, name: str) -> int:
         """Row of state ``name`` (``z`` is the cylindrical or planar height)."""
         try:
-            return self.names.index(name)
-        except ValueError:
+            return self._rows[name]
+        except KeyError:
             raise KeyError(f"state {name!r} is not in layout {self.names}") from None
 
     def rows(self, *names: str) -> list[int]:
@@ -189,7 +195,9 @@ class StateLayout:
         if self.twist_free:
             if theta is None:
                 raise LayoutError("a twist-free layout needs the angle theta of the material frame")
-            theta = np.broadcast_to(np.asarray(theta, dtype=float), y.shape[1:])
+            theta = np.asarray(theta, dtype=float)
+            if theta.shape != y.shape[1:]:
+                theta = np.broadcast_to(theta, y.shape[1:])
             out = _turned(y, self.material, self, theta)
             out[self.row("theta")] = theta
         else:

@@ -23,6 +23,7 @@ F_3 = F . e3 = f cos(alpha): f > 0 is tension (Sec. IV's convention, F_3 > 0 ten
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import lru_cache
 
 import numpy as np
 
@@ -37,6 +38,23 @@ from rodbvp.equations.rotations import (
 
 __all__ = ["Helix", "HelixGeometryError", "matrix_from_quaternion", "quaternion_about_z",
            "quaternion_from_matrix", "quaternion_product"]
+
+
+#: Tilts whose Frenet-frame quaternion at phi = 0 is kept (a table sweeps a handful).
+FRAME_CACHE_TILTS = 64
+
+
+@lru_cache(maxsize=FRAME_CACHE_TILTS)
+def _start_frame_quaternion(alpha: float) -> np.ndarray:
+    """The quaternion of the Frenet frame (N, B, T) at phi = 0 of every helix of tilt ``alpha``
+    (:meth:`Helix.frame_quaternion`), made once per tilt: a branch of helices keeps its tilt, and
+    its exact states are put together at every corrector.  Read-only (it is shared)."""
+    T0 = np.array([0.0, np.sin(alpha), np.cos(alpha)])
+    N0 = np.array([-1.0, 0.0, 0.0])
+    B0 = np.cross(T0, N0)
+    quaternion = quaternion_from_matrix(np.column_stack([N0, B0, T0]))
+    quaternion.flags.writeable = False
+    return quaternion
 
 
 class HelixGeometryError(ValueError):
@@ -153,13 +171,8 @@ class Helix:
         Frame = R_z(phi) R_0 R_3(theta): the Frenet frame (N, B, T) at phi = 0, carried
         round the axis, then turned about the tangent by the twist angle theta.
         """
-        a = self.alpha
-        T0 = np.array([0.0, np.sin(a), np.cos(a)])
-        N0 = np.array([-1.0, 0.0, 0.0])
-        B0 = np.cross(T0, N0)
-        q0 = quaternion_from_matrix(np.column_stack([N0, B0, T0]))
         s = np.asarray(s, dtype=float)
-        q0 = np.broadcast_to(q0[:, None], (4, s.size))
+        q0 = np.broadcast_to(_start_frame_quaternion(self.alpha)[:, None], (4, s.size))
         return quaternion_product(
             quaternion_product(quaternion_about_z(self.azimuth(s)), q0),
             quaternion_about_z(self.theta(s)),
@@ -181,13 +194,14 @@ class Helix:
             raise HelixGeometryError("a helix is not planar; use a layout with planar=False")
         s = np.asarray(s, dtype=float)
         theta = self.theta(s)
+        sin, cos = np.sin(theta), np.cos(theta)
         k0, q = self.curvature, self.q
         values = {
-            "kappa1": k0 * np.sin(theta),
-            "kappa2": k0 * np.cos(theta),
+            "kappa1": k0 * sin,
+            "kappa2": k0 * cos,
             "kappa3": np.full_like(s, self.kappa3),
-            "dS1": k0 * q * np.cos(theta),
-            "dS2": -k0 * q * np.sin(theta),
+            "dS1": k0 * q * cos,
+            "dS2": -k0 * q * sin,
         }
         if layout.cylindrical:
             axis_sign = 1.0 if self.force >= 0 else -1.0
