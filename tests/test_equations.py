@@ -109,6 +109,32 @@ def test_helix_is_constant_in_its_frenet_frame(rng):
             np.testing.assert_allclose(rhs[layout.row(name)], 0.0, atol=1e-12 * max(1.0, k0 * q * q))
 
 
+@pytest.mark.parametrize("blocks", [{"cylindrical": True}, {"frame": True}, {"cylindrical": True, "frame": True}])
+def test_helix_closed_form_in_its_frenet_frame_is_its_material_state_turned(rng, blocks):
+    """In its Frenet layout Helix.state writes the rows in closed form; they are the
+    material-frame states (kIsolsISOKR, the frame by rotations about z and the tangent) turned
+    into that layout, to round-off, and exactly constant where they are constant.  Any other
+    layout (its reference frame at rest, or a frame not turned about the axis) takes the turn."""
+    for _ in range(20):
+        helix = _random_helix(rng)
+        layout = helix.frenet_layout(**blocks)
+        assert helix.in_frenet_frame(layout)
+        s = np.linspace(-helix.default_length / 2, helix.default_length / 2, 23)
+        closed = helix.state(s, layout)
+        turned = layout.from_material(helix.state(s, layout.material), helix.reference_angle(s, layout.frame_rate), s)
+        scale = max(1.0, np.abs(turned).max())
+        np.testing.assert_allclose(closed, turned, rtol=0, atol=64 * np.finfo(float).eps * scale)
+        constant = ["kappa1", "kappa2", "kappa3", "dS1", "dS2"]
+        if layout.frame:
+            constant += ["q0", "q1", "q2", "q3", "X", "Y"]
+        assert np.all(closed[layout.rows(*constant)] == closed[layout.rows(*constant), :1])
+        others = [StateLayout(twist_free=True, **blocks)]
+        if layout.frame:
+            others.append(StateLayout(twist_free=True, frame_rate=helix.torsion, **blocks))
+        for other in others:
+            assert not helix.in_frenet_frame(other)
+
+
 def test_frame_rate_needs_a_twist_free_layout():
     with pytest.raises(LayoutError, match="twist_free=True"):
         StateLayout(frame=True, frame_rate=0.5)

@@ -178,13 +178,33 @@ class Helix:
             quaternion_about_z(self.theta(s)),
         )
 
+    def frenet_layout(self, cylindrical: bool = False, frame: bool = False) -> StateLayout:
+        """The layout in which every row of this helix, and of every helix of its tilt and
+        radius, is constant or linear in s (SPEC section 4): twist-free with its reference frame
+        turning at tau0 (the Frenet frame), and with a frame block the quaternion and position
+        turned back about the axis at the azimuth's rate sin(alpha) / rho0."""
+        return StateLayout(cylindrical=cylindrical, frame=frame, twist_free=True, frame_rate=self.torsion,
+                           helical_rate=self.azimuth_rate if frame else 0.0)
+
+    @property
+    def azimuth_rate(self) -> float:
+        """d phi / ds = sin(alpha) / rho0."""
+        return np.sin(self.alpha) / self.radius
+
+    def in_frenet_frame(self, layout: StateLayout) -> bool:
+        """Whether ``layout`` is this helix's :meth:`frenet_layout` (with any blocks)."""
+        return (layout.twist_free and layout.frame_rate == self.torsion
+                and layout.helical_rate == (self.azimuth_rate if layout.frame else 0.0))
+
     def state(self, s: np.ndarray, layout: StateLayout | None = None) -> np.ndarray:
         """The exact helix in the rows of ``layout`` at arclengths s, shape (n, m).
 
         In a twist-free layout the bending rows and the quaternion are those of its
         reference frame (turning at the layout's ``frame_rate`` about the tangent), which
         coincides with the material frame at s0; with ``frame_rate`` = tau0 it is the Frenet
-        frame and the bending rows are constant.
+        frame and the bending rows are constant.  In the helix's :meth:`frenet_layout` the rows
+        are written in that closed form (:meth:`_frenet_state`), exactly constant; in any other
+        layout the material-frame states are turned into it.
 
         Cylindrical coordinates are about the force axis F/|F|, which is the helix axis
         for f > 0 and its reverse for f < 0 (so phi and z change sign with f).
@@ -193,6 +213,8 @@ class Helix:
         if layout.planar:
             raise HelixGeometryError("a helix is not planar; use a layout with planar=False")
         s = np.asarray(s, dtype=float)
+        if self.in_frenet_frame(layout):
+            return self._frenet_state(s, layout)
         theta = self.theta(s)
         sin, cos = np.sin(theta), np.cos(theta)
         k0, q = self.curvature, self.q
@@ -204,9 +226,7 @@ class Helix:
             "dS2": -k0 * q * sin,
         }
         if layout.cylindrical:
-            axis_sign = 1.0 if self.force >= 0 else -1.0
-            values["phi"] = axis_sign * self.azimuth(s)
-            values["z"] = axis_sign * s * np.cos(self.alpha)
+            values.update(self._cylindrical_rows(s))
         if layout.frame:
             quat = self.frame_quaternion(s)
             for i in range(4):
@@ -214,6 +234,31 @@ class Helix:
             values["X"], values["Y"], values["Z"] = self.position(s)
         y = np.array([values[name] for name in layout.material.names])
         return layout.from_material(y, self.reference_angle(s, layout.frame_rate), s)
+
+    def _cylindrical_rows(self, s: np.ndarray) -> dict[str, np.ndarray]:
+        """phi and z about the force axis (:meth:`state`)."""
+        axis_sign = 1.0 if self.force >= 0 else -1.0
+        return {"phi": axis_sign * self.azimuth(s), "z": axis_sign * s * np.cos(self.alpha)}
+
+    def _frenet_state(self, s: np.ndarray, layout: StateLayout) -> np.ndarray:
+        """:meth:`state` in the helix's :meth:`frenet_layout`, in closed form: turned back by
+        the reference angle theta (``kIsolsISOKR``), the bending pairs are (kappa1, kappa2) =
+        (0, kappa0) and (dS1, dS2) = (kappa0 q, 0); turned back about the axis by the azimuth,
+        the quaternion is the Frenet frame's at phi = 0 and the position (rho0, 0, s cos alpha).
+        The turns forth and back that the other layouts take cancel here exactly (they left
+        round-off of 1e-16 in rows that are zero)."""
+        k0 = self.curvature
+        rows = {"kappa1": 0.0, "kappa2": k0, "kappa3": self.kappa3, "dS1": k0 * self.q, "dS2": 0.0,
+                "theta": self.reference_angle(s, layout.frame_rate)}
+        if layout.cylindrical:
+            rows.update(self._cylindrical_rows(s))
+        if layout.frame:
+            rows.update(zip(("q0", "q1", "q2", "q3"), _start_frame_quaternion(self.alpha)))
+            rows.update(X=self.radius, Y=0.0, Z=s * np.cos(self.alpha))
+        out = np.empty((layout.n,) + s.shape)
+        for row, name in enumerate(layout.names):
+            out[row] = rows[name]
+        return out
 
     def reference_angle(self, s: np.ndarray, frame_rate: float = 0.0) -> np.ndarray:
         """theta = (kappa_3 - omega)(s - s0): the material frame's turn about the tangent from

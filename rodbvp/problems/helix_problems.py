@@ -115,14 +115,6 @@ def force_axis_domain(helix: Helix, reason: str) -> ParameterDomain:
     return ParameterDomain(*side, reason)
 
 
-def _frenet_layout(helix: Helix, **blocks: bool) -> StateLayout:
-    """The helix's Frenet frame (reference frame turning at tau0); with a frame block also the
-    helical rows (turned back about the axis at sin(alpha)/rho0): every row of every helix of
-    this geometry is then constant or linear in s."""
-    helical = np.sin(helix.alpha) / helix.radius if blocks.get("frame") else 0.0
-    return StateLayout(twist_free=True, frame_rate=helix.torsion, helical_rate=helical, **blocks)
-
-
 def _trivial(helix: Helix, layout: StateLayout, length: float, twist_of: callable):
     """The trivial branch: the helix whose twist the parameters give, on any mesh."""
 
@@ -187,7 +179,7 @@ def force_axis_problem(helix: Helix, kind: str = "a", length: float | None = Non
               "the cylindrical coordinates of this problem, are undefined (the frame problems "
               "clamped_helix and pinned_helix pass through it)")
     domain = force_axis_domain(helix, reason)
-    layout = _frenet_layout(helix, cylindrical=True)
+    layout = helix.frenet_layout(cylindrical=True)
     equations = RodEquations(helix.energy_model(), layout)
     t, s = helix_mesh(helix, length, nodes)
     y = helix.state(s, layout)
@@ -250,7 +242,7 @@ def _frame_problem(helix: Helix, length: float | None, nodes: int, support: str)
             "axis no longer controls the twist and the problem is singular at every twist; use alpha < pi/2 "
             "(or clamped_helix)")
     length, helix = _phased(helix, length)
-    layout = _frenet_layout(helix, frame=True)
+    layout = helix.frenet_layout(frame=True)
     equations = RodEquations(helix.energy_model(), layout)
     t, s = helix_mesh(helix, length, nodes)
     y = helix.state(s, layout)
