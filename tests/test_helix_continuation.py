@@ -7,6 +7,8 @@ critical twist in range must be located by continuation to 1e-8, no branch point
 labelled where the linearised problem has none, and every stored point must be the helix.
 """
 
+from dataclasses import replace
+
 import numpy as np
 import pytest
 
@@ -488,3 +490,16 @@ def test_a_zoomed_fit_keeps_its_points_off_the_root():
     located = [pt.parameter for pt in branch.of_type("BP") if abs(pt.parameter - predicted) < 1e-3]
     assert located and abs(located[0] - predicted) <= LOCATION_RTOL * abs(predicted)
 
+
+
+def test_trivial_linearization_refuses_a_wrong_closed_form():
+    """The trivial states are checked (once): a closed form that does not solve the problem (here
+    the helix of another twist given for every twist) is an error naming it, not a linearisation
+    about states that solve nothing."""
+    problem, guess = force_axis_problem(Helix(alpha=np.pi / 4, chi3=CHI3, s3=1.6), "a")
+    wrong = problem.trivial({**problem.parameters, "s3": 2.4})
+    at = trivial_linearization(replace(problem, trivial=lambda parameters: wrong), "s3", guess[0])
+    with pytest.raises(CriticalLocationError, match=r"trivial solution at s3 = 1.6 does not solve it"):
+        at(1.6)
+    right = trivial_linearization(problem, "s3", guess[0])
+    assert right(1.6).smallest > 0 and right(1.7).smallest > 0

@@ -34,7 +34,7 @@ from rodbvp.bvp.locate import (
     vanishing,
 )
 from rodbvp.bvp.problem import T_END, T_START, BoundaryValueProblem
-from rodbvp.bvp.solve import solution_from_states
+from rodbvp.bvp.solve import Solution, solution_from_states
 
 #: Relative tolerance in the parameter of the critical-point location.
 LOCATION_RTOL = 1e-12
@@ -167,18 +167,38 @@ def _double_root(at: Callable[[float], Linearization], lower: float, upper: floa
 
 
 def trivial_linearization(problem: BoundaryValueProblem, parameter: str, mesh: np.ndarray,
-                          steps: int = DEFAULT_STEPS) -> Callable[[float], Linearization]:
+                          steps: int = DEFAULT_STEPS, record: bool = False) -> Callable[[float], Linearization]:
     """parameter value -> the linearised problem about ``problem``'s trivial solution there
-    (``problem.trivial``: the helix, straight rod or ring of that twist), on ``mesh``."""
+    (``problem.trivial``: the helix, straight rod or ring of that twist), on ``mesh``, with the
+    variational solution recorded where ``record`` asks for it.
+
+    The trivial solution is a closed form: it is checked until it passes once
+    (:func:`~rodbvp.bvp.solve.solution_from_states`; CriticalLocationError, a ValueError, at a
+    value where it does not solve the problem: a wrong closed form, or a problem singular
+    there) and taken as it is at the other values, where a check cost more than the
+    linearisation itself (a scan linearises at every grid point, a location at every trial).
+    The check's verdict used to be computed at every value and never read."""
     if problem.trivial is None:
         raise CriticalLocationError(f"{problem.name} knows no trivial branch to linearise about")
     check_steps(steps)  # here, not at every trial (whose ValueErrors mean "undefined there")
+    checked = False
 
     def at(value: float) -> Linearization:
+        nonlocal checked
         held = problem.with_parameters(**{parameter: value})
         trivial = problem.trivial(held.parameters)
         unknowns = np.array([trivial.unknowns[name] for name in problem.unknowns])
-        return linearize(solution_from_states(held, mesh, trivial.states(mesh), unknowns), steps=steps)
+        states = trivial.states(mesh)
+        if checked:
+            solution = Solution(held, mesh, states, unknowns, message="the problem's trivial solution")
+        else:
+            solution = solution_from_states(held, mesh, states, unknowns)
+            if not solution.converged:
+                raise CriticalLocationError(f"{problem.name}: its trivial solution at {parameter} = {value:.12g} "
+                                            f"does not solve it ({solution.failure}): a wrong closed form, or "
+                                            "a problem singular there")
+            checked = True
+        return linearize(solution, steps=steps, record=record)
 
     return at
 

@@ -33,11 +33,10 @@ from dataclasses import dataclass, field, replace
 
 import numpy as np
 
-from rodbvp.bvp.critical import critical_points_along
-from rodbvp.bvp.linearized import Linearization, linearize, sign_fixed
+from rodbvp.bvp.critical import critical_points_along, trivial_linearization
+from rodbvp.bvp.linearized import Linearization, sign_fixed
 from rodbvp.bvp.problem import T_END, T_START, BoundaryValueProblem
 from rodbvp.bvp.shape import positions
-from rodbvp.bvp.solve import solution_from_states
 from rodbvp.continuation import Continuation, ContinuationSettings
 from rodbvp.continuation.points import Point
 from rodbvp.exact.helix import Helix
@@ -299,11 +298,7 @@ def _linearized_criticals(problem: BoundaryValueProblem, parameter: str, lower: 
 
 def _recorded(problem: BoundaryValueProblem, parameter: str, value: float, mesh: np.ndarray) -> Linearization:
     """The linearisation at ``value`` with its variational solution recorded (for the null mode)."""
-    held = problem.with_parameters(**{parameter: value})
-    trivial = problem.trivial(held.parameters)
-    unknowns = np.array([trivial.unknowns[n] for n in problem.unknowns])
-    return linearize(solution_from_states(held, mesh, trivial.states(mesh), unknowns),
-                     steps=VARIATIONAL_STEPS, record=True)
+    return trivial_linearization(problem, parameter, mesh, VARIATIONAL_STEPS, record=True)(value)
 
 
 def first_order_mode(name: str, family: str, mode: int, alpha: float, radius: float = 1.0,
