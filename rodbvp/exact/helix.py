@@ -192,7 +192,9 @@ class Helix:
         return np.sin(self.alpha) / self.radius
 
     def in_frenet_frame(self, layout: StateLayout) -> bool:
-        """Whether ``layout`` is this helix's :meth:`frenet_layout` (with any blocks)."""
+        """Whether ``layout`` is this helix's :meth:`frenet_layout` (with any blocks): its rates
+        equal to the last bit, as the helix problems build it; a layout turning at any other rate,
+        however close, has rows that are not constant, and :meth:`state` turns them."""
         return (layout.twist_free and layout.frame_rate == self.torsion
                 and layout.helical_rate == (self.azimuth_rate if layout.frame else 0.0))
 
