@@ -66,15 +66,16 @@ def _timed(function: Callable, totals: dict, calls: dict, label: str) -> Callabl
     return timed
 
 
-def profiled(run: Callable[[], None]) -> tuple[float, dict[str, float], dict[str, int]]:
-    """(wall time, seconds per stage, calls per stage) of ``run()`` with every stage timed."""
+def profiled(run: Callable[[], None], stages=STAGES) -> tuple[float, dict[str, float], dict[str, int]]:
+    """(wall time, seconds per stage, calls per stage) of ``run()`` with every stage of ``stages``
+    ((module, attribute, label) as :data:`STAGES`) timed."""
     totals: dict[str, float] = defaultdict(float)
     calls: dict[str, int] = defaultdict(int)
     with ExitStack() as stack:
-        for module, attribute, label in STAGES:
+        for module, attribute, label in stages:
             owner, name = _owner(module, attribute), attribute.rsplit(".", 1)[-1]
             if not hasattr(owner, name):
-                raise SystemExit(f"profile_branches.py: {module}.{attribute} is gone; update STAGES")
+                raise SystemExit(f"{module}.{attribute} is gone; update the benchmark's stages")
             wrapper = _timed(getattr(owner, name), totals, calls, label)
             stack.enter_context(mock.patch.object(owner, name, wrapper))
         start = time.perf_counter()
@@ -102,9 +103,9 @@ def branches(name: str, accuracy: dict, order: int) -> dict[str, Callable[[], No
     return {"straight": straight, "buckled": buckled}
 
 
-def report(label: str, wall: float, totals: dict[str, float], calls: dict[str, int]) -> None:
+def report(label: str, wall: float, totals: dict[str, float], calls: dict[str, int], stages=STAGES) -> None:
     print(f"\n{label}: {wall * 1e3:.1f} ms")
-    for _, _, stage in STAGES:
+    for _, _, stage in stages:
         if calls.get(stage):
             seconds = totals[stage]
             print(f"  {stage:<32} {seconds * 1e3:8.2f} ms {100 * seconds / wall:5.1f} %  {calls[stage]:5d} calls "
