@@ -17,10 +17,10 @@ from __future__ import annotations
 import argparse
 from concurrent.futures import Executor, Future
 
+from profile_branches import STAGES as branch_stages, profiled, report  # first: bench_auto's one-thread setting
 import numpy as np
 
 from bench_table import SUPPORTS
-from profile_branches import STAGES as branch_stages, profiled, report
 from rodbvp.tables import PAPER_ALPHAS, critical_twist_runs
 
 #: The stages of one continuation, from its steps to its table rows: profile_branches.py's, a level in.
