@@ -7,6 +7,7 @@ import numpy as np
 import pytest
 from scipy.special import ellipk
 
+from rodbvp.bvp.problem import TRIVIAL_MESSAGE
 from rodbvp.cli import main
 from rodbvp.continuation import (
     BranchWriter,
@@ -22,7 +23,7 @@ from rodbvp.continuation.analysis import null_space
 from rodbvp.continuation.arclength import ArclengthProblem
 from rodbvp.continuation.events import BP_DEGREE
 from rodbvp.continuation.points import BranchScales
-from rodbvp.continuation.step import EXACT_STATE_NODES, TRIVIAL_MESSAGE, correct, step_mesh, trivial_corrector
+from rodbvp.continuation.step import EXACT_STATE_NODES, correct, step_mesh, trivial_corrector
 from rodbvp.problems.helix_problems import twisted_ring
 from rodbvp.problems.straight_rod import clamped_strip, elastica_load, elastica_pinned, greenhill
 from rodbvp.runs.runner import ConfigError, run_config

@@ -33,7 +33,7 @@ from rodbvp.bvp.locate import (
     root_on,
     vanishing,
 )
-from rodbvp.bvp.problem import T_END, T_START, BoundaryValueProblem
+from rodbvp.bvp.problem import T_END, T_START, TRIVIAL_MESSAGE, BoundaryValueProblem
 from rodbvp.bvp.solve import Solution, solution_from_states
 
 #: Relative tolerance in the parameter of the critical-point location.
@@ -190,7 +190,7 @@ def trivial_linearization(problem: BoundaryValueProblem, parameter: str, mesh: n
         unknowns = np.array([trivial.unknowns[name] for name in problem.unknowns])
         states = trivial.states(mesh)
         if checked:
-            solution = Solution(held, mesh, states, unknowns, message="the problem's trivial solution")
+            solution = Solution(held, mesh, states, unknowns, message=TRIVIAL_MESSAGE)
         else:
             solution = solution_from_states(held, mesh, states, unknowns)
             if not solution.converged:

@@ -62,6 +62,10 @@ class ParameterDomain:
         return self.lower < value < self.upper
 
 
+#: The message of a solution that is the problem's trivial solution (a closed form, not solved).
+TRIVIAL_MESSAGE = "the problem's trivial solution"
+
+
 class TrivialState(NamedTuple):
     """A known solution of a problem at given parameters (the trivial branch of a symmetric
     state: helix, straight rod, ring): its states as a function of t, and its unknowns."""

@@ -24,7 +24,7 @@ from collections.abc import Mapping
 import numpy as np
 from scipy.optimize import root_scalar
 
-from rodbvp.bvp.problem import T_END, T_START, BoundaryValueProblem, TrivialState
+from rodbvp.bvp.problem import T_END, T_START, TRIVIAL_MESSAGE, BoundaryValueProblem, TrivialState
 from rodbvp.bvp.schemes import halving_growth
 from rodbvp.bvp.solve import Solution, solution_from_states, solve
 from rodbvp.continuation.arclength import ArclengthProblem, point_vector
@@ -213,8 +213,6 @@ TRIVIAL_XTOL = 4 * np.finfo(float).eps
 #: Its iterations at most: the condition is linear in the parameter on a straight rod and smooth
 #: on a helix, where two to four reach round-off.
 TRIVIAL_ITERATIONS = 10
-#: The message of a corrector that is the problem's trivial solution.
-TRIVIAL_MESSAGE = "the problem's trivial solution"
 #: A trivial solution is the corrector only where every check of it (ODE and end-condition
 #: residuals, first-integral drifts, |q| = 1) is below this, two orders inside the accuracy
 #: policy's 1e-8, whatever the corrector tolerance would let pass (at 1e-6: 1e-3).  The exact
