@@ -37,7 +37,7 @@ from numba import njit
 
 from rodbvp.bvp.block_elimination import BlockLU, SingularJacobianError
 from rodbvp.bvp.hermite import HermiteInterpolant
-from rodbvp.bvp.problem import BoundaryValueProblem
+from rodbvp.bvp.problem import SOLVE_BVP_ORDER, BoundaryValueProblem
 from rodbvp.bvp.schemes import CollocationJacobian, CollocationState, CollocationSystem, continuous_solution
 
 #: A chord iteration keeps its factorisation while every correction is at most this fraction
@@ -74,9 +74,16 @@ class MeshNewtonResult:
     at_roundoff: bool
 
     @cached_property
+    def node_jacobians(self) -> tuple[np.ndarray, np.ndarray]:
+        """(df/dy, df/dp) at the nodes of the last iterate (the quintic continuous solution's
+        curvatures and a linearisation's constancy test both read them)."""
+        return self.system.problem.fun_jac(self.system.t, self.y, self.p)
+
+    @cached_property
     def continuous(self) -> HermiteInterpolant:
         """The continuous solution through the last iterate (:func:`continuous_solution`)."""
-        return continuous_solution(self.system.problem, self.system.t, self.y, self.p, self.state.f)
+        df_dy = None if self.system.order == SOLVE_BVP_ORDER else self.node_jacobians[0]
+        return continuous_solution(self.system.problem, self.system.t, self.y, self.p, self.state.f, df_dy)
 
     @cached_property
     def rms_residuals(self) -> np.ndarray:

@@ -377,23 +377,22 @@ def constant_jacobians(solution: Solution) -> tuple[np.ndarray, np.ndarray, floa
     their largest deviation from the first node's, relative to their largest entry), else None.
 
     They are compared at CONSTANCY_PROBES mesh nodes first (a solution that is not constant is
-    told from a few), then at every node (to CONSTANT_COEFFICIENTS_RTOL), and the interpolant
+    told from a few) unless the solution's node Jacobians are known already
+    (:attr:`~rodbvp.bvp.solve.Solution.jacobians`, as the quintic continuous solution's
+    curvatures leave them), then at every node (to CONSTANT_COEFFICIENTS_RTOL), and the interpolant
     between the nodes must be affine in t (every state constant, or growing at one rate, as
     positions and turning angles do): then the states between nodes lie on the line sampled at
     them.  Between nodes the Jacobians are not compared: at alpha = pi/64 their largest entry
     (2.5e3) moves by 1.5e-12 of itself for a change of one unit in the last place of kappa3,
     which the interpolation alone makes.  The first node's Jacobians are returned."""
     problem, mesh, y = solution.problem, solution.t, solution.y
-    # distinct nodes: on a mesh of more than CONSTANCY_PROBES their spacing is at least one
-    probes = (np.arange(mesh.size) if mesh.size <= CONSTANCY_PROBES
-              else np.linspace(0, mesh.size - 1, CONSTANCY_PROBES).round().astype(int))
-    jac_y, jac_p = problem.fun_jac(mesh[probes], y[:, probes], solution.p)
+    if mesh.size > CONSTANCY_PROBES and solution.jacobians is None:
+        # distinct nodes: on a mesh of more than CONSTANCY_PROBES their spacing is at least one
+        probes = np.linspace(0, mesh.size - 1, CONSTANCY_PROBES).round().astype(int)
+        if not _spread(*problem.fun_jac(mesh[probes], y[:, probes], solution.p)) <= CONSTANT_COEFFICIENTS_RTOL:
+            return None
+    jac_y, jac_p = solution.node_jacobians()
     spread = _spread(jac_y, jac_p)
-    if not spread <= CONSTANT_COEFFICIENTS_RTOL:
-        return None
-    if probes.size < mesh.size:  # the probes were not every node (a mesh of three is all probes)
-        jac_y, jac_p = problem.fun_jac(mesh, y, solution.p)
-        spread = _spread(jac_y, jac_p)
     if not (spread <= CONSTANT_COEFFICIENTS_RTOL and _affine(solution, jac_y[:, :, 0])):
         return None
     return np.array(jac_y[:, :, 0]), np.array(jac_p[:, :, 0]), spread

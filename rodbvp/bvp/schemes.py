@@ -458,22 +458,24 @@ class CollocationState:
 
 
 def curvatures(problem: BoundaryValueProblem, t: np.ndarray, y: np.ndarray, p: np.ndarray,
-               slopes: np.ndarray) -> np.ndarray:
+               slopes: np.ndarray, df_dy: np.ndarray | None = None) -> np.ndarray:
     """y'' = (df/dy) f at the nodes (n, m): the second derivatives of the quintic interpolant
-    (the rod's equations are autonomous: f depends on s only through y)."""
-    df_dy, _ = problem.fun_jac(t, y, p)
+    (the rod's equations are autonomous: f depends on s only through y); ``df_dy``: the
+    Jacobians at the nodes, where the caller has them."""
+    df_dy = problem.fun_jac(t, y, p)[0] if df_dy is None else df_dy
     return np.einsum("rcm,cm->rm", df_dy, slopes)
 
 
 def continuous_solution(problem: BoundaryValueProblem, t: np.ndarray, y: np.ndarray, p: np.ndarray,
-                        slopes: np.ndarray | None = None) -> HermiteInterpolant:
+                        slopes: np.ndarray | None = None, df_dy: np.ndarray | None = None) -> HermiteInterpolant:
     """The continuous solution of the collocation of ``problem``'s order through the nodal
     values y (slopes f(y) unless given): the cubic Hermite interpolant (order 4, solve_bvp's
-    ``sol``) or the quintic one with the second derivatives (df/dy) f (order 6)."""
+    ``sol``) or the quintic one with the second derivatives (df/dy) f (order 6; ``df_dy`` as in
+    :func:`curvatures`)."""
     slopes = problem.fun(t, y, p) if slopes is None else slopes
     if problem.collocation_order == SOLVE_BVP_ORDER:
         return HermiteInterpolant(t, y, slopes)
-    return HermiteInterpolant(t, y, slopes, curvatures(problem, t, y, p, slopes))
+    return HermiteInterpolant(t, y, slopes, curvatures(problem, t, y, p, slopes, df_dy))
 
 
 class CollocationSystem:

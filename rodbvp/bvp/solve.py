@@ -114,6 +114,9 @@ class Solution:
     closed_form: bool = False
     #: the continuous solution through (t, y, p), where the solver built it (else built here)
     continuous: HermiteInterpolant | None = field(default=None, repr=False, compare=False)
+    #: (df/dy, df/dp) at the mesh nodes where they have been evaluated (by the solver, for the
+    #: quintic continuous solution's curvatures, or by :meth:`node_jacobians`), else None
+    jacobians: tuple[np.ndarray, np.ndarray] | None = field(default=None, repr=False, compare=False)
 
     def __post_init__(self) -> None:
         self._check_grid: tuple[np.ndarray, np.ndarray] | None = None
@@ -141,7 +144,8 @@ class Solution:
         elif self.continuous is not None:
             self._interpolant = self.continuous
         else:
-            self._interpolant = continuous_solution(self.problem, self.t, self.y, self.p, dydt)
+            df_dy = None if self.problem.collocation_order == SOLVE_BVP_ORDER else self.node_jacobians()[0]
+            self._interpolant = continuous_solution(self.problem, self.t, self.y, self.p, dydt, df_dy)
 
     @property
     def rms_residuals(self) -> np.ndarray | None:
@@ -150,6 +154,13 @@ class Solution:
         if callable(self.interval_residuals):
             self.interval_residuals = self.interval_residuals()
         return self.interval_residuals
+
+    def node_jacobians(self) -> tuple[np.ndarray, np.ndarray]:
+        """(df/dy (n, n, m), df/dp (n, k, m)) at the mesh nodes, evaluated once (the quintic
+        interpolant's curvatures and the linearisation's constancy test read the same ones)."""
+        if self.jacobians is None:
+            self.jacobians = self.problem.fun_jac(self.t, self.y, self.p)
+        return self.jacobians
 
     # -- evaluation ------------------------------------------------------------
     def __call__(self, t: np.ndarray) -> np.ndarray:
@@ -477,7 +488,8 @@ def _solve_on_mesh(problem: BoundaryValueProblem, t: np.ndarray, y: np.ndarray, 
     message = (f"Newton to round-off in {rounds} round(s) of solve_bvp's refinement, {result.iterations} "
                f"iterations and {result.factorizations} factorisations in the last")
     solution = Solution(problem, t, result.y, result.p, 0, message, rounds,
-                        interval_residuals=lambda: result.rms_residuals, continuous=result.continuous)
+                        interval_residuals=lambda: result.rms_residuals, continuous=result.continuous,
+                        jacobians=None if problem.collocation_order == SOLVE_BVP_ORDER else result.node_jacobians)
     solution.diagnostics = check(solution, tol)
     return None if _verdict(solution.diagnostics, tol) or not solution.converged else solution
 
