@@ -12,6 +12,7 @@ from __future__ import annotations
 
 from collections.abc import Callable
 from dataclasses import dataclass, field
+from functools import lru_cache
 
 import numpy as np
 from numba import njit
@@ -62,16 +63,32 @@ FORCE_ROUNDOFF = float(np.sqrt(np.finfo(float).eps))
 SOLVE_BVP_ROUNDOFF_TOL = 100 * np.finfo(float).eps
 
 
+#: Meshes whose check grids are kept (:func:`check_grid_on`): a branch's correctors share a few
+#: meshes (a segment's frozen one, a symmetric state's three nodes), and the grid was 3 % of the
+#: straight elastica's branch (benchmarks/bench_auto.py), made again for every solution.
+CHECK_GRID_CACHE_MESHES = 32
+
+
 def check_grid_on(t: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """The grid on which a solution on the mesh ``t`` is checked and its loads are integrated, and
     the weights of the quadrature on it over [-1/2, 1/2]: the nodes, and between each two the
     CHECK_POINTS_PER_INTERVAL points of the Gauss-Legendre rule on their interval, in order (the
-    nodes at every (CHECK_POINTS_PER_INTERVAL + 1)-th place, with weight 0)."""
-    t = np.asarray(t, dtype=float)
+    nodes at every (CHECK_POINTS_PER_INTERVAL + 1)-th place, with weight 0).  Kept for the last
+    CHECK_GRID_CACHE_MESHES meshes, read-only."""
+    t = np.ascontiguousarray(t, dtype=float)
+    return _check_grid(t.tobytes())
+
+
+@lru_cache(maxsize=CHECK_GRID_CACHE_MESHES)
+def _check_grid(mesh: bytes) -> tuple[np.ndarray, np.ndarray]:
+    """:func:`check_grid_on` of the mesh with these bytes, made read-only."""
+    t = np.frombuffer(mesh)
     half = 0.5 * np.diff(t)[:, None]
     grid = _on_check_grid(0.5 * (t[:-1] + t[1:])[:, None] + half * _GAUSS_POINTS)
     grid[::CHECK_POINTS_PER_INTERVAL + 1] = t
-    return grid, _on_check_grid(half * _GAUSS_WEIGHTS)
+    weights = _on_check_grid(half * _GAUSS_WEIGHTS)
+    grid.flags.writeable = weights.flags.writeable = False
+    return grid, weights
 
 
 def _on_check_grid(inner: np.ndarray) -> np.ndarray:
