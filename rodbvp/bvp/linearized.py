@@ -332,7 +332,8 @@ def linearize(solution: Solution, steps: int = DEFAULT_STEPS, record: bool = Fal
     problem = solution.problem
     n = problem.equations.layout.n
     full = problem.full_parameters(solution.p)
-    ends = solution(np.array([T_START, T_END]))
+    on_mesh = solution.t[0] == T_START and solution.t[-1] == T_END  # the interpolant's nodal values
+    ends = solution.y[:, [0, -1]] if on_mesh else solution(np.array([T_START, T_END]))
     _, ja, jb, jp = problem.evaluate_bc(ends[:, 0], ends[:, 1], full)
     bp = jp[:, problem.unknown_index]
     constant = constant_jacobians(solution)
