@@ -36,7 +36,7 @@ twists, the test functions of continuation and branch switching.
 from __future__ import annotations
 
 from dataclasses import dataclass
-from functools import cached_property
+from functools import cached_property, lru_cache
 
 import numpy as np
 from numba import njit
@@ -346,13 +346,13 @@ def linearize(solution: Solution, steps: int = DEFAULT_STEPS, record: bool = Fal
         # scaling and squaring is backward stable: its forward error is about eps times the
         # condition of the exponential, ~ |Z|; the Jacobians' own spread along the solution
         # (what constant_jacobians tolerated) perturbs Z by about spread |Z|
-        size = np.linalg.norm(generator, 1)
+        size = np.abs(generator).sum(axis=0).max()  # |Z|_1, the largest column sum
         correction = (np.finfo(float).eps * max(1.0, size) + spread * size) * np.abs(X)
         if record:
-            t = np.linspace(T_START, T_END, steps + 1)
+            t = uniform_grid(steps + 1)
             propagator = expm((T_END - T_START) / steps * generator)
     else:
-        t = np.linspace(T_START, T_END, 2 * steps + 1)
+        t = uniform_grid(2 * steps + 1)
         jac_y, jac_p = problem.fun_jac(t, solution(t), solution.p)
         jac_y, jac_p = np.ascontiguousarray(jac_y), np.ascontiguousarray(jac_p)
         h = (T_END - T_START) / steps
@@ -361,7 +361,7 @@ def linearize(solution: Solution, steps: int = DEFAULT_STEPS, record: bool = Fal
         correction = (X - X_half) / RICHARDSON_DIVISOR
         X = X + correction
         t = t[::2]
-    matrix = np.hstack([ja + jb @ X[:, :n], jb @ X[:, n:] + bp])
+    matrix = np.concatenate((ja + jb @ X[:, :n], jb @ X[:, n:] + bp), axis=1)
     if not np.isfinite(matrix).all():
         raise ValueError(f"{problem.name}: the linearised problem is not finite along this solution (the "
                          "equations are singular on it, e.g. |F| = 0 in the cylindrical formulation, where "
@@ -371,6 +371,19 @@ def linearize(solution: Solution, steps: int = DEFAULT_STEPS, record: bool = Fal
     if record:
         return Linearization(matrix, n, t, history, truncation, propagator, exact)
     return Linearization(matrix, n, truncation=truncation, constant_coefficients=exact)
+
+
+#: Sizes of the variational grids kept (:func:`uniform_grid`): a run uses one or two step counts.
+GRID_CACHE_SIZES = 16
+
+
+@lru_cache(maxsize=GRID_CACHE_SIZES)
+def uniform_grid(points: int) -> np.ndarray:
+    """The ``points`` uniform points of [T_START, T_END], read-only, made once per size (np.linspace
+    cost a tenth of a constant-coefficient linearisation)."""
+    grid = np.linspace(T_START, T_END, points)
+    grid.flags.writeable = False
+    return grid
 
 
 def constant_jacobians(solution: Solution) -> tuple[np.ndarray, np.ndarray, float] | None:

@@ -115,7 +115,8 @@ def analyse(solution: Solution, scales: BranchScales, variational_steps: int,
 def bordered_tests(scaled: np.ndarray, tangent: np.ndarray) -> tuple[float, float, np.ndarray]:
     """sign(det A), log |det A| and the singular values of the bordered matrix A = [scaled;
     tangent] (module docstring): the BP test is sign(det A) sigma_min(A)."""
-    bordered = np.vstack([scaled, tangent])
+    bordered = np.empty((scaled.shape[0] + 1, scaled.shape[1]))
+    bordered[:-1], bordered[-1] = scaled, tangent
     sign, log_det = np.linalg.slogdet(bordered)
     return sign, log_det, np.linalg.svd(bordered, compute_uv=False)
 
