@@ -10,6 +10,7 @@ reported as not converged, with the check that failed and what to try.
 
 from __future__ import annotations
 
+import math
 from collections.abc import Callable
 from dataclasses import dataclass, field
 from functools import lru_cache
@@ -345,7 +346,7 @@ _ADVICE = {
 
 
 def _verdict(diagnostics: dict[str, float], tol: float) -> str:
-    failed = [k for k, v in diagnostics.items() if not np.isfinite(v) or v > CHECK_FACTOR * tol]
+    failed = [k for k, v in diagnostics.items() if not math.isfinite(v) or v > CHECK_FACTOR * tol]
     return "; ".join(f"{k} = {diagnostics[k]:.2e} > {CHECK_FACTOR * tol:.1e} ({_ADVICE[k]})" for k in failed)
 
 
