@@ -27,12 +27,16 @@ def positions(problem: BoundaryValueProblem, y: np.ndarray, s: np.ndarray, nu: f
     material, states = layout.material_states(y, s)
     if layout.frame:
         return states[material.rows("X", "Y", "Z")]
+    # filled in place: np.vstack of the three rows cost more than the rest of the function
+    centre = np.zeros((3, s.size))
     if layout.planar:
-        return np.vstack([states[material.row("x")], np.zeros(s.size), states[material.row("z")]])
+        centre[0], centre[2] = states[material.row("x")], states[material.row("z")]
+        return centre
     if layout.cylindrical:
         rho = equations.cylindrical_radius(y, nu)
-        phi, z = states[material.row("phi")], states[material.row("z")]
-        return np.vstack([rho * np.cos(phi), rho * np.sin(phi), z])
+        phi = states[material.row("phi")]
+        centre[0], centre[1], centre[2] = rho * np.cos(phi), rho * np.sin(phi), states[material.row("z")]
+        return centre
     raise ValueError(f"{problem.name}: the layout {layout.names} does not reconstruct the centreline; "
                      "add frame, planar or cylindrical states")
 

@@ -86,7 +86,8 @@ def displacement(solution: Solution, problem: BoundaryValueProblem, states: np.n
     held = dict(zip(extended.parameter_names, extended.full_parameters(unknowns)))  # the trivial state's
     try:
         reference = positions(extended, trivial_states, held["L"] * t, held["nu"])
-        return float(np.linalg.norm(centreline(solution, t, states) - reference, axis=0).max())
+        offset = centreline(solution, t, states) - reference
+        return float(np.sqrt(np.add.reduce(offset * offset, axis=0)).max())  # np.linalg.norm's sum, undispatched
     except ValueError:
         return float("nan")
 
