@@ -66,8 +66,10 @@ SOLVE_BVP_ROUNDOFF_TOL = 100 * np.finfo(float).eps
 
 #: Meshes whose check grids are kept (:func:`check_grid_on`): a branch's correctors share a few
 #: meshes (a segment's frozen one, a symmetric state's three nodes), and the grid was 3 % of the
-#: straight elastica's branch (benchmarks/bench_auto.py), made again for every solution.
-CHECK_GRID_CACHE_MESHES = 32
+#: straight elastica's branch (benchmarks/bench_auto.py), made again for every solution.  Eight
+#: keep those; on meshes of DEFAULT_MAX_NODES they hold 17 MB at most (2 x 0.96 MB of grid and
+#: weights and the 0.16 MB key each).
+CHECK_GRID_CACHE_MESHES = 8
 
 
 def check_grid_on(t: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
