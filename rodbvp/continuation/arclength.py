@@ -49,7 +49,14 @@ class ArclengthProblem:
     ds: float
 
     def __getattr__(self, name):
-        return getattr(self.extended, name)
+        """The extended problem's attribute; a field or method (of a frozen problem: it never
+        changes) is kept on this wrapper, so that the next lookup finds it directly (the
+        collocation reads ``equations``, ``collocation_order``, ``rhs_arguments`` ... about 15
+        times per corrector, at 1-2 us each through this fallback); a property is read anew."""
+        value = getattr(self.extended, name)
+        if not isinstance(getattr(type(self.extended), name, None), property):
+            object.__setattr__(self, name, value)
+        return value
 
     def fun(self, t, y, p):
         return self.extended.fun(t, y, p)
