@@ -108,6 +108,21 @@ def test_a_continuous_solution_of_other_states_is_refused():
                  continuous=solution._interpolant)
 
 
+def test_a_solution_carries_the_node_jacobians_of_its_own_states():
+    """The node Jacobians a solution keeps (the quintic interpolant's curvatures and the
+    linearisation's constancy test share one evaluation) are the equations' Jacobians at its
+    final nodal states, to the last bit: after Newton from a guess far enough off for its chord
+    iterations (whose factorisation is of an earlier iterate), and for states given as they are."""
+    problem, guess = elastica_pinned(elastica_load(1.5), amplitude=1.35)
+    solution = solve(problem, guess, tol=1e-8)
+    assert solution.converged and solution.jacobians is not None
+    for kept, fresh in zip(solution.jacobians, problem.fun_jac(solution.t, solution.y, solution.p)):
+        np.testing.assert_array_equal(kept, fresh)
+    given = Solution(problem, solution.t, solution.y, solution.p)
+    for kept, fresh in zip(given.node_jacobians(), problem.fun_jac(solution.t, solution.y, solution.p)):
+        np.testing.assert_array_equal(kept, fresh)
+
+
 def test_wrong_condition_count_is_refused():
     equations = RodEquations(isotropic_kirchhoff(), StateLayout(cylindrical=True))
     with pytest.raises(ProblemDefinitionError, match=r"7 states \+ 1 unknown.*need 8.*7 are given"):
@@ -350,17 +365,20 @@ def test_check_grid_integrates_polynomials_exactly_on_a_graded_mesh(rng):
     """The check grid holds the nodes at every (CHECK_POINTS_PER_INTERVAL + 1)-th place and
     the Gauss-Legendre points of each interval between them; its quadrature over [-1/2, 1/2]
     is exact for polynomials of degree 2 CHECK_POINTS_PER_INTERVAL - 1 (numpy's integral of
-    the polynomial)."""
-    t = np.sort(np.concatenate([[-0.5, 0.5], rng.uniform(-0.5, 0.5, 17) ** 3 * 4]))
-    t = t[(t >= -0.5) & (t <= 0.5)]
-    grid, weights = check_grid_on(t)
+    the polynomial), on each of two graded meshes of one size asked for in turn (the grids are
+    kept per mesh)."""
     stride = CHECK_POINTS_PER_INTERVAL + 1
-    np.testing.assert_array_equal(grid[::stride], t)
-    assert np.all(np.diff(grid) > 0) and np.all(weights[::stride] == 0)
-    for degree in range(2 * CHECK_POINTS_PER_INTERVAL):
-        poly = np.polynomial.Polynomial(rng.normal(size=degree + 1))
-        exact = poly.integ()(0.5) - poly.integ()(-0.5)
-        assert weights @ poly(grid) == pytest.approx(exact, rel=1e-13, abs=1e-14)
+    # two meshes of one size, each asked for twice: the grids are kept per mesh, not per size
+    meshes = [np.concatenate([[-0.5], np.sort(rng.uniform(-0.5, 0.5, 17) ** 3 * 0.5), [0.5]]) for _ in range(2)]
+    for t in meshes + meshes:
+        grid, weights = check_grid_on(t)
+        np.testing.assert_array_equal(grid[::stride], t)
+        assert np.all(np.diff(grid) > 0) and np.all(weights[::stride] == 0)
+        assert not (grid.flags.writeable or weights.flags.writeable)  # shared by every solution on the mesh
+        for degree in range(2 * CHECK_POINTS_PER_INTERVAL):
+            poly = np.polynomial.Polynomial(rng.normal(size=degree + 1))
+            exact = poly.integ()(0.5) - poly.integ()(-0.5)
+            assert weights @ poly(grid) == pytest.approx(exact, rel=1e-13, abs=1e-14)
 
 
 @pytest.mark.parametrize("node", [1, 2, 1999, 2000, 3999])
