@@ -385,13 +385,14 @@ def _run_rodbvp(runs: dict[str, Run] | None, start: float, engine: Continuation,
     """The straight branch from ``guess`` and, switched onto at its first BP, the buckled one
     under ``buckled_settings``, each timed (from ``start``) into ``runs`` (None: warm-up only)."""
     straight = engine.run(engine.start_point(guess))
-    middle = time.perf_counter()
+    seconds = time.perf_counter() - start
     if runs is None:
         return
-    _rodbvp_branch(runs["straight"], straight, middle - start, observable)
+    _rodbvp_branch(runs["straight"], straight, seconds, observable)
+    start = time.perf_counter()  # not before: the straight branch's bookkeeping (a DataFrame) is neither's time
     engine.settings = buckled_settings
     buckled = _switched(engine, straight)
-    _rodbvp_branch(runs["buckled"], buckled, time.perf_counter() - middle, observable)
+    _rodbvp_branch(runs["buckled"], buckled, time.perf_counter() - start, observable)
 
 
 def warm_up(accuracy: dict, start_twist: float, trivial: bool = False, order: int = DEFAULT_COLLOCATION_ORDER) -> None:
