@@ -37,7 +37,7 @@ from numba import njit
 
 from rodbvp.bvp.block_elimination import BlockLU, SingularJacobianError
 from rodbvp.bvp.hermite import HermiteInterpolant
-from rodbvp.bvp.problem import SOLVE_BVP_ORDER, BoundaryValueProblem
+from rodbvp.bvp.problem import BoundaryValueProblem
 from rodbvp.bvp.schemes import CollocationJacobian, CollocationState, CollocationSystem, continuous_solution
 
 #: A chord iteration keeps its factorisation while every correction is at most this fraction
@@ -82,8 +82,8 @@ class MeshNewtonResult:
     @cached_property
     def continuous(self) -> HermiteInterpolant:
         """The continuous solution through the last iterate (:func:`continuous_solution`)."""
-        df_dy = None if self.system.order == SOLVE_BVP_ORDER else self.node_jacobians[0]
-        return continuous_solution(self.system.problem, self.system.t, self.y, self.p, self.state.f, df_dy)
+        return continuous_solution(self.system.problem, self.system.t, self.y, self.p, self.state.f,
+                                   lambda: self.node_jacobians)
 
     @cached_property
     def rms_residuals(self) -> np.ndarray:

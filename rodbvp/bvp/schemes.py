@@ -37,6 +37,7 @@ P = d res_i / d p and the end conditions' rows, assembled in compiled code
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
@@ -467,14 +468,16 @@ def curvatures(problem: BoundaryValueProblem, t: np.ndarray, y: np.ndarray, p: n
 
 
 def continuous_solution(problem: BoundaryValueProblem, t: np.ndarray, y: np.ndarray, p: np.ndarray,
-                        slopes: np.ndarray | None = None, df_dy: np.ndarray | None = None) -> HermiteInterpolant:
+                        slopes: np.ndarray | None = None,
+                        jacobians: Callable[[], tuple[np.ndarray, np.ndarray]] | None = None) -> HermiteInterpolant:
     """The continuous solution of the collocation of ``problem``'s order through the nodal
     values y (slopes f(y) unless given): the cubic Hermite interpolant (order 4, solve_bvp's
-    ``sol``) or the quintic one with the second derivatives (df/dy) f (order 6; ``df_dy`` as in
-    :func:`curvatures`)."""
+    ``sol``) or the quintic one with the second derivatives (df/dy) f (order 6; its df/dy from
+    ``jacobians()``, the caller's (df/dy, df/dp) at the nodes, where it keeps them)."""
     slopes = problem.fun(t, y, p) if slopes is None else slopes
     if problem.collocation_order == SOLVE_BVP_ORDER:
         return HermiteInterpolant(t, y, slopes)
+    df_dy = None if jacobians is None else jacobians()[0]
     return HermiteInterpolant(t, y, slopes, curvatures(problem, t, y, p, slopes, df_dy))
 
 

@@ -164,8 +164,7 @@ class Solution:
         elif self.continuous is not None:
             self._interpolant = self.continuous
         else:
-            df_dy = None if self.problem.collocation_order == SOLVE_BVP_ORDER else self.node_jacobians()[0]
-            self._interpolant = continuous_solution(self.problem, self.t, self.y, self.p, dydt, df_dy)
+            self._interpolant = continuous_solution(self.problem, self.t, self.y, self.p, dydt, self.node_jacobians)
 
     @property
     def rms_residuals(self) -> np.ndarray | None:
