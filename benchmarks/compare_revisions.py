@@ -35,7 +35,9 @@ BRANCHES = {"elastica": ("straight", "buckled"), "greenhill": ("straight", "buck
 
 def time_branches(problems: list[str], runs: int) -> dict[str, list[float]]:
     """Seconds of each branch of ``problems`` over ``runs`` runs, in this process (the tree whose
-    rodbvp and benchmarks/ come first on sys.path)."""
+    rodbvp and benchmarks/ come first on sys.path).  The branches are each tree's bench_auto.py
+    builders, the clock this function's, not bench_auto.run_rodbvp_*'s: the two trees are then
+    timed by one piece of code, whatever either's bench_auto.py times besides."""
     import bench_auto
 
     accuracy = bench_auto.accuracy_settings(None)

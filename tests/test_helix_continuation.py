@@ -491,7 +491,6 @@ def test_a_zoomed_fit_keeps_its_points_off_the_root():
     assert located and abs(located[0] - predicted) <= LOCATION_RTOL * abs(predicted)
 
 
-
 def test_trivial_linearization_refuses_a_wrong_closed_form():
     """The trivial states are checked (once): a closed form that does not solve the problem (here
     the helix of another twist given for every twist) is an error naming it, not a linearisation
