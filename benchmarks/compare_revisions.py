@@ -10,10 +10,14 @@ speed drifts by tens of per cent over minutes); the report gives the median of t
 ratios and their range.  The branches and rodbvp's accuracy policy are bench_auto.py's, as each
 tree has them; AUTO-07p is not needed.
 
+Every process runs on one core, the same for both trees (:func:`pinning.pin_to_one_core`;
+``--core`` picks it, ``--unpinned`` leaves them to the scheduler).
+
 The baseline's first process compiles its Numba kernels into its worktree's cache (about a minute
 on one core); that warm-up is not timed.
 
     python benchmarks/compare_revisions.py --baseline HEAD~3 [--rounds 4] [--runs 7] [--problem elastica]
+        [--core N | --unpinned]
 """
 
 from __future__ import annotations
@@ -27,6 +31,8 @@ import sys
 import tempfile
 import time
 from pathlib import Path
+
+from pinning import pin_to_one_core
 
 ROOT = Path(__file__).resolve().parents[1]
 #: The branches of each problem, in bench_auto.py's order.
@@ -86,6 +92,9 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--rounds", type=int, default=4, help="pairs of processes (the ratio is their median)")
     parser.add_argument("--runs", type=int, default=7, help="runs of every branch in each process (median)")
     parser.add_argument("--problem", default="elastica,greenhill", help="elastica, greenhill or both (comma)")
+    parser.add_argument("--core", type=int, default=None,
+                        help="the core every process runs on (default: the last this process may use)")
+    parser.add_argument("--unpinned", action="store_true", help="leave the processes to the scheduler")
     parser.add_argument("--child", type=Path, default=None, help=argparse.SUPPRESS)
     args = parser.parse_args(argv)
     problems = [p.strip() for p in args.problem.split(",") if p.strip()]
@@ -99,6 +108,10 @@ def main(argv: list[str] | None = None) -> int:
         print(json.dumps(time_branches(problems, args.runs)))
         return 0
 
+    try:
+        core = None if args.unpinned else pin_to_one_core(args.core)
+    except ValueError as error:
+        parser.error(f"--core: {error}")
     with tempfile.TemporaryDirectory(prefix="compare_revisions_") as work:
         baseline = checked_out(args.baseline, Path(work))
         try:
@@ -108,7 +121,9 @@ def main(argv: list[str] | None = None) -> int:
         finally:
             subprocess.run(["git", "-C", str(ROOT), "worktree", "remove", "--force", str(baseline)], check=False)
     print(f"this tree ({ROOT}) against {args.baseline}: {args.rounds} rounds of one process each, "
-          f"{args.runs} runs of every branch per process (medians), bench_auto.py's branches and accuracy policy")
+          f"{args.runs} runs of every branch per process (medians), "
+          f"{'all on core ' + str(core) if core is not None else 'on the cores the scheduler chose'}, "
+          "bench_auto.py's branches and accuracy policy")
     print(f"{'branch':20s} {'baseline ms':>12s} {'this ms':>9s} {'ratio':>7s}  range")
     for branch in rounds[0][0]:
         old = [statistics.median(base[branch]) for base, _ in rounds]

@@ -1,0 +1,26 @@
+"""One core for a timed comparison: the benchmarks that time two codes, or two trees, against
+each other run them on the same core (bench_auto.py, compare_revisions.py).
+
+On the 2-core machine here a process's speed jumps with where the scheduler places it:
+unpinned, AUTO's straight elastica (bench_auto.py) took 16-20 ms in some repeats and 29-33 ms in
+others; pinned to either of the two cores, 16-18 ms.
+"""
+
+from __future__ import annotations
+
+import os
+
+
+def pin_to_one_core(core: int | None = None) -> int | None:
+    """Run this process, and every process it starts from now on (they inherit it), on one
+    core: ``core``, or by default the last this process may run on.  The core, or None where the platform cannot pin (no
+    ``os.sched_setaffinity``: the scheduler then places both codes as it likes)."""
+    if not hasattr(os, "sched_setaffinity"):
+        return None
+    allowed = sorted(os.sched_getaffinity(0))
+    if core is None:
+        core = allowed[-1]
+    elif core not in allowed:
+        raise ValueError(f"core {core} is not among the cores this process may run on, {allowed}")
+    os.sched_setaffinity(0, {core})
+    return core
