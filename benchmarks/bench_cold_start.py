@@ -5,10 +5,11 @@ another as the run calls them (the baseline), in the same invocation.
 Each run is a fresh interpreter with an empty cache of its own (NUMBA_CACHE_DIR), run as
 ``rodbvp run`` runs it and timed from its start to its end (imports, compilation, the run, its
 tables and figures, the exit); the two ways alternate, so that both see the machine at the
-same speed, and the ratio is the median of the repeats' paired ratios.  A warm run (the cache
-the last parallel one left) is timed too.
+same speed, and the ratio is the median of the repeats' paired ratios.  Warm runs (on the cache
+the last parallel one left) are timed too, ``--warm`` of them, their median reported: one alone
+read 3.8 s where the five after it read 2.47-2.58 s.
 
-    python benchmarks/bench_cold_start.py [--repeat 2]
+    python benchmarks/bench_cold_start.py [--repeat 2] [--warm 3]
 """
 
 from __future__ import annotations
@@ -47,7 +48,10 @@ def timed_run(cache: Path, out: Path, mode: str) -> float:
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--repeat", type=int, default=2, help="cold runs of each way (default 2)")
+    parser.add_argument("--warm", type=int, default=3, help="warm runs after them (default 3; the median is reported)")
     args = parser.parse_args(argv)
+    if args.repeat < 1 or args.warm < 1:
+        parser.error("--repeat and --warm must be at least 1")
     times: dict[str, list[float]] = {"one core": [], "parallel": []}
     with tempfile.TemporaryDirectory(prefix="bench_cold_") as work:
         work = Path(work)
@@ -55,14 +59,15 @@ def main(argv: list[str] | None = None) -> int:
             for label, mode in (("one core", "serial"), ("parallel", "parallel")):
                 folder = work / f"{mode}{repeat}"
                 times[label].append(timed_run(folder / "cache", folder / "run", mode))
-        warm = timed_run(folder / "cache", folder / "warm", "parallel")
+        warm = [timed_run(folder / "cache", folder / f"warm{run}", "parallel") for run in range(args.warm)]
     ratios = [parallel / serial for serial, parallel in zip(times["one core"], times["parallel"])]
     print(f"the default run ({CONFIG.name}) on an empty kernel cache, {args.repeat} times each way, alternating:")
     for label, values in times.items():
         print(f"  {label:<9} {statistics.median(values):6.1f} s  (runs: {', '.join(f'{v:.1f}' for v in values)})")
     print(f"  ratio parallel / one core: {statistics.median(ratios):.2f}  (paired: "
           f"{', '.join(f'{r:.2f}' for r in ratios)})")
-    print(f"warm (the last cache, loaded): {warm:.1f} s")
+    runs = ", ".join(f"{v:.2f}" for v in warm)
+    print(f"warm (the last cache, loaded): {statistics.median(warm):.1f} s  (runs: {runs})")
     return 0
 
 
