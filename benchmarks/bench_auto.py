@@ -20,7 +20,7 @@ thread (OMP_NUM_THREADS etc. = 1, set below before numpy and numba load), the tw
 alternating branch by branch; the median times are reported, and as the ratio the median of
 the ratios of the two runs of each repeat, timed one right after the other (the machine's
 speed drifts over minutes; ratios of medians taken minutes apart moved by up to 1.5 times
-between invocations).  Both codes run on one core (:func:`pin_to_one_core`: this process and
+between invocations).  Both codes run on one core (:func:`pinning.pin_to_one_core`: this process and
 AUTO's, which inherits it; ``--core`` picks it, ``--unpinned`` leaves the scheduler free): on
 the 2-core machine here, unpinned, AUTO's straight elastica took 16-20 ms in some repeats and
 29-33 ms in others and rodbvp's 48-82 ms, each code's time jumping from one repeat to the next,
@@ -93,7 +93,7 @@ from scipy.interpolate import make_interp_spline  # noqa: E402
 from scipy.optimize import brentq  # noqa: E402
 from scipy.special import ellipe, ellipk  # noqa: E402
 
-from pinning import pin_to_one_core  # noqa: E402
+from pinning import add_core_arguments, describe, pin_from_arguments  # noqa: E402
 
 # rodbvp entry points: the only ones this benchmark uses (keep them in this block)
 from rodbvp.bvp.problem import COLLOCATION_ORDERS, DEFAULT_COLLOCATION_ORDER  # noqa: E402
@@ -487,15 +487,9 @@ def main(argv: list[str] | None = None) -> int:
                         help=f"rodbvp's collocation order: 4, solve_bvp's, or 6 (MIRK6, quintic continuous solution; "
                              f"AUTO's NCOL 4 is of order 8 at its mesh points); default {DEFAULT_COLLOCATION_ORDER}, "
                              "rodbvp's")
-    parser.add_argument("--core", type=int, default=None,
-                        help="the core both codes run on (default: the last this process may use)")
-    parser.add_argument("--unpinned", action="store_true",
-                        help="leave both codes to the scheduler instead of one core (timings then jump with the core)")
+    add_core_arguments(parser, "both codes")
     args = parser.parse_args(argv)
-    try:
-        core = None if args.unpinned else pin_to_one_core(args.core)
-    except ValueError as error:
-        parser.error(f"--core: {error}")
+    core = pin_from_arguments(parser, args)
     # solve_bvp's note when a tolerance is clipped to its floor: noise in this table
     warnings.filterwarnings("ignore", message="`tol` is too low")
 
@@ -540,8 +534,8 @@ def main(argv: list[str] | None = None) -> int:
               "(adapt_tol)")
     else:
         print(f"rodbvp: fixed corrector tolerance {args.tol:g} (adapt_tol off, no error estimate)")
-    where = f"both on core {core}" if core is not None else "on the cores the scheduler chose"
-    print(f"times: median of {args.repeat}, serial, one thread, {where}, the two codes alternating branch by branch; "
+    print(f"times: median of {args.repeat}, serial, one thread, both {describe(core)}, the two codes alternating "
+          "branch by branch; "
           "AUTO = its own Total Time "
           "(wall, inside the executable), rodbvp = wall time of its calls")
     print(f"Greenhill: the same rod in both codes, chi2 = 1 + {EPS:g}, chi3 = {CHI3:g} "

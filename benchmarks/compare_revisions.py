@@ -32,7 +32,7 @@ import tempfile
 import time
 from pathlib import Path
 
-from pinning import pin_to_one_core
+from pinning import add_core_arguments, describe, pin_from_arguments
 
 ROOT = Path(__file__).resolve().parents[1]
 #: The branches of each problem, in bench_auto.py's order.
@@ -92,9 +92,7 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--rounds", type=int, default=4, help="pairs of processes (the ratio is their median)")
     parser.add_argument("--runs", type=int, default=7, help="runs of every branch in each process (median)")
     parser.add_argument("--problem", default="elastica,greenhill", help="elastica, greenhill or both (comma)")
-    parser.add_argument("--core", type=int, default=None,
-                        help="the core every process runs on (default: the last this process may use)")
-    parser.add_argument("--unpinned", action="store_true", help="leave the processes to the scheduler")
+    add_core_arguments(parser, "the timed processes")
     parser.add_argument("--child", type=Path, default=None, help=argparse.SUPPRESS)
     args = parser.parse_args(argv)
     problems = [p.strip() for p in args.problem.split(",") if p.strip()]
@@ -108,10 +106,7 @@ def main(argv: list[str] | None = None) -> int:
         print(json.dumps(time_branches(problems, args.runs)))
         return 0
 
-    try:
-        core = None if args.unpinned else pin_to_one_core(args.core)
-    except ValueError as error:
-        parser.error(f"--core: {error}")
+    core = pin_from_arguments(parser, args)
     with tempfile.TemporaryDirectory(prefix="compare_revisions_") as work:
         baseline = checked_out(args.baseline, Path(work))
         try:
@@ -122,7 +117,7 @@ def main(argv: list[str] | None = None) -> int:
             subprocess.run(["git", "-C", str(ROOT), "worktree", "remove", "--force", str(baseline)], check=False)
     print(f"this tree ({ROOT}) against {args.baseline}: {args.rounds} rounds of one process each, "
           f"{args.runs} runs of every branch per process (medians), "
-          f"{'all on core ' + str(core) if core is not None else 'on the cores the scheduler chose'}, "
+          f"all {describe(core)}, "
           "bench_auto.py's branches and accuracy policy")
     print(f"{'branch':20s} {'baseline ms':>12s} {'this ms':>9s} {'ratio':>7s}  range")
     for branch in rounds[0][0]:
