@@ -14,8 +14,9 @@ import os
 
 def pin_to_one_core(core: int | None = None) -> int | None:
     """Run this process, and every process it starts from now on (they inherit it), on one
-    core: ``core``, or by default the last this process may run on.  The core, or None where the platform cannot pin (no
-    ``os.sched_setaffinity``: the scheduler then places both codes as it likes)."""
+    core: ``core``, or by default the last this process may run on.  The core, or None where the
+    platform cannot pin (no ``os.sched_setaffinity``: the scheduler then places the processes as
+    it likes)."""
     if not hasattr(os, "sched_setaffinity"):
         return None
     allowed = sorted(os.sched_getaffinity(0))
