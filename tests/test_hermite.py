@@ -101,3 +101,30 @@ def test_bad_nodes_are_refused(nodes_and_data, bad):
         curvatures = slopes[:, :-1]
     with pytest.raises(ValueError):
         HermiteInterpolant(t, y, slopes, curvatures)
+
+
+def test_the_interval_search_is_numpys_searchsorted(nodes_and_data):
+    """The bisection that stands in for np.searchsorted(t, x, side="right") - 1 gives NumPy's index
+    at the nodes themselves, between them and beyond both ends."""
+    from rodbvp.bvp.hermite import _interval_of
+
+    t = nodes_and_data[0]
+    x = np.concatenate([t, 0.5 * (t[1:] + t[:-1]), [-1.0, -0.5 - 1e-12, 0.5 + 1e-12, 2.0],
+                        np.nextafter(t, -np.inf), np.nextafter(t, np.inf)])
+    assert [_interval_of(t, xj) for xj in x] == list(np.searchsorted(t, x, side="right") - 1)
+
+
+def test_read_only_points_take_the_compiled_kernel_of_writable_ones(nodes_and_data):
+    """Points in a read-only array (the cached check and variational grids) give the values of the
+    same points in a writable one, through the one compiled specialisation."""
+    from rodbvp.bvp.hermite import _evaluate_quintic
+
+    t, y, slopes = nodes_and_data
+    interpolant = HermiteInterpolant(t, y, slopes, np.random.default_rng(6).normal(size=y.shape))
+    x = np.linspace(-0.5, 0.5, 41)
+    writable = interpolant.with_derivatives(x)
+    compiled = list(_evaluate_quintic.signatures)
+    x.flags.writeable = False
+    read_only = interpolant.with_derivatives(x)
+    assert all(np.array_equal(a, b) for a, b in zip(writable, read_only))
+    assert _evaluate_quintic.signatures == compiled

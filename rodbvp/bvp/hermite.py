@@ -33,12 +33,27 @@ from numba import njit
 
 
 @njit(cache=True, inline="always")
+def _interval_of(t, xj):
+    """The last i with t[i] <= xj (-1 below t[0]), by bisection: np.searchsorted(t, xj, side="right")
+    - 1, written out because Numba's searchsorted compiles its NaN- and complex-aware comparisons
+    with it, 0.6 s of every cold start."""
+    low, high = 0, t.size
+    while low < high:
+        middle = (low + high) // 2
+        if t[middle] <= xj:
+            low = middle + 1
+        else:
+            high = middle
+    return low - 1
+
+
+@njit(cache=True, inline="always")
 def _locate(t, xj, i, last):
     """(the interval of xj, its length, xj's place s in it): from the last interval ``i``, it or
     the next when x increases through the nodes (the usual case: O(m + x.size) in all), by
     bisection otherwise; the end intervals beyond the ends (``last`` = m - 2)."""
     if xj < t[i] or (i < last and xj >= t[i + 2]):
-        i = np.searchsorted(t, xj, side="right") - 1
+        i = _interval_of(t, xj)
     elif i < last and xj >= t[i + 1]:
         i += 1
     i = 0 if i < 0 else (last if i > last else i)
@@ -124,6 +139,10 @@ class HermiteInterpolant:
     def _run(self, x, with_derivatives: bool) -> tuple[np.ndarray, np.ndarray, tuple[int, ...]]:
         x = np.asarray(x, dtype=float)
         flat = np.ascontiguousarray(x.ravel())
+        if not flat.flags.writeable:
+            # the read-only grids (the check grid, the variational grid) as a copy: Numba
+            # compiles a kernel again for a read-only argument, 0.6 s of every cold start
+            flat = flat.copy()
         values = np.empty((self.y.shape[0], flat.size))
         derivatives = np.empty_like(values) if with_derivatives else np.empty((0, 0))
         if self.curvatures is None:
