@@ -9,6 +9,12 @@ same speed, and the ratio is the median of the repeats' paired ratios.  Warm run
 the last parallel one left) are timed too, ``--warm`` of them, their median reported: one alone
 read 3.8 s where the five after it read 2.47-2.58 s.
 
+The machine's speed is probed before and after the runs: the seconds that compiling one of
+rodbvp's kernels (the block elimination's factorisation) takes in a fresh interpreter on an
+empty cache.  On the 2-core VM here the compile speed wandered by 1.7 times within a quarter of
+an hour (the default run's kernels compiled one after another in 39.8 s, then 58.2 s); the
+absolute times above are to be read with it, the parallel / one-core ratio less so.
+
     python benchmarks/bench_cold_start.py [--repeat 2] [--warm 3]
 """
 
@@ -36,6 +42,32 @@ RUN = ("import sys\n"
        "console()\n")
 
 
+#: The probe of the machine's compile speed: one kernel compiled on an empty cache, in seconds.
+PROBE = ("import time\n"
+         "import numpy as np\n"
+         "from numba import njit\n"
+         "from rodbvp.bvp.block_elimination import _factor\n"
+         "njit(lambda x: x + 1)(1)  # Numba's one-time start, not timed\n"
+         "intervals, n, k = 2, 3, 1\n"
+         "blocks = (np.ones((intervals, n, n)), np.eye(n)[None].repeat(intervals, 0), np.ones((intervals, n, k)),\n"
+         "          np.eye(n + k, n), np.eye(n + k, n), np.ones((n + k, k)))\n"
+         "start = time.perf_counter()\n"
+         "_factor(*blocks)\n"
+         "print(time.perf_counter() - start)\n")
+
+
+#: Probes before and after the runs (their median reported: one alone read 2.90 s and the next 4.67 s).
+PROBES = 3
+
+
+def compile_probe(cache: Path) -> float:
+    """Seconds that compiling the probe's kernel took in a fresh interpreter on the empty cache ``cache``."""
+    environment = dict(os.environ, NUMBA_CACHE_DIR=str(cache))
+    result = subprocess.run([sys.executable, "-c", PROBE], env=environment, check=True, cwd=ROOT,
+                            capture_output=True, text=True)
+    return float(result.stdout.strip().splitlines()[-1])
+
+
 def timed_run(cache: Path, out: Path, mode: str) -> float:
     """Seconds of one run in a fresh interpreter on the cache ``cache``."""
     environment = dict(os.environ, NUMBA_CACHE_DIR=str(cache))
@@ -55,11 +87,13 @@ def main(argv: list[str] | None = None) -> int:
     times: dict[str, list[float]] = {"one core": [], "parallel": []}
     with tempfile.TemporaryDirectory(prefix="bench_cold_") as work:
         work = Path(work)
+        probes = {"before": [compile_probe(work / f"probe_before{i}") for i in range(PROBES)]}
         for repeat in range(args.repeat):
             for label, mode in (("one core", "serial"), ("parallel", "parallel")):
                 folder = work / f"{mode}{repeat}"
                 times[label].append(timed_run(folder / "cache", folder / "run", mode))
         warm = [timed_run(folder / "cache", folder / f"warm{run}", "parallel") for run in range(args.warm)]
+        probes["after"] = [compile_probe(work / f"probe_after{i}") for i in range(PROBES)]
     ratios = [parallel / serial for serial, parallel in zip(times["one core"], times["parallel"])]
     print(f"the default run ({CONFIG.name}) on an empty kernel cache, {args.repeat} times each way, alternating:")
     for label, values in times.items():
@@ -68,6 +102,9 @@ def main(argv: list[str] | None = None) -> int:
           f"{', '.join(f'{r:.2f}' for r in ratios)})")
     runs = ", ".join(f"{v:.2f}" for v in warm)
     print(f"warm (the last cache, loaded): {statistics.median(warm):.1f} s  (runs: {runs})")
+    print("machine speed: one kernel (block_elimination._factor) compiled, on an empty cache, in "
+          + "; ".join(f"{statistics.median(v):.2f} s {when} the runs ({', '.join(f'{x:.2f}' for x in v)})"
+                      for when, v in probes.items()))
     return 0
 
 
