@@ -11,9 +11,10 @@ read 3.8 s where the five after it read 2.47-2.58 s.
 
 The machine's speed is probed before and after the runs: the seconds that compiling one of
 rodbvp's kernels (the block elimination's factorisation) takes in a fresh interpreter on an
-empty cache.  On the 2-core VM here the compile speed wandered by 1.7 times within a quarter of
-an hour (the default run's kernels compiled one after another in 39.8 s, then 58.2 s); the
-absolute times above are to be read with it, the parallel / one-core ratio less so.
+empty cache.  On the 2-core VM here the compile speed wandered by half again within a quarter
+of an hour (the default run's kernels compiled one after another in 39.8 s, then 58.2 s), and
+two probes back to back read 2.90 and 4.67 s; the absolute times above are to be read with it,
+the parallel / one-core ratio less so.
 
     python benchmarks/bench_cold_start.py [--repeat 2] [--warm 3]
 """

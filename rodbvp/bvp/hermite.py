@@ -141,7 +141,7 @@ class HermiteInterpolant:
         flat = np.ascontiguousarray(x.ravel())
         if not flat.flags.writeable:
             # the read-only grids (the check grid, the variational grid) as a copy: Numba
-            # compiles a kernel again for a read-only argument, 0.6 s of every cold start
+            # compiles a kernel again for a read-only argument, 0.2-0.5 s of every cold start
             flat = flat.copy()
         values = np.empty((self.y.shape[0], flat.size))
         derivatives = np.empty_like(values) if with_derivatives else np.empty((0, 0))
