@@ -138,11 +138,10 @@ class HermiteInterpolant:
 
     def _run(self, x, with_derivatives: bool) -> tuple[np.ndarray, np.ndarray, tuple[int, ...]]:
         x = np.asarray(x, dtype=float)
-        flat = np.ascontiguousarray(x.ravel())
-        if not flat.flags.writeable:
-            # the read-only grids (the check grid, the variational grid) as a copy: Numba
-            # compiles a kernel again for a read-only argument, 0.2-0.5 s of every cold start
-            flat = flat.copy()
+        # contiguous and writeable, a copy only where it is not: the read-only grids (the check
+        # grid, the variational grid) are copied, as Numba compiles a kernel again for a
+        # read-only argument, 0.2-0.5 s of every cold start
+        flat = np.require(x.ravel(), requirements=("C", "W"))
         values = np.empty((self.y.shape[0], flat.size))
         derivatives = np.empty_like(values) if with_derivatives else np.empty((0, 0))
         if self.curvatures is None:
