@@ -61,20 +61,22 @@ PROBE = ("import time\n"
 PROBES = 3
 
 
+def _fresh(code: str, cache: Path, *arguments: str, capture: bool = False) -> subprocess.CompletedProcess:
+    """``code`` run with ``arguments`` in a fresh interpreter, in this tree, on the Numba cache ``cache``."""
+    environment = dict(os.environ, NUMBA_CACHE_DIR=str(cache))
+    return subprocess.run([sys.executable, "-c", code, *arguments], env=environment, check=True, cwd=ROOT,
+                          capture_output=capture, text=True)
+
+
 def compile_probe(cache: Path) -> float:
     """Seconds that compiling the probe's kernel took in a fresh interpreter on the empty cache ``cache``."""
-    environment = dict(os.environ, NUMBA_CACHE_DIR=str(cache))
-    result = subprocess.run([sys.executable, "-c", PROBE], env=environment, check=True, cwd=ROOT,
-                            capture_output=True, text=True)
-    return float(result.stdout.strip().splitlines()[-1])
+    return float(_fresh(PROBE, cache, capture=True).stdout.strip().splitlines()[-1])
 
 
 def timed_run(cache: Path, out: Path, mode: str) -> float:
     """Seconds of one run in a fresh interpreter on the cache ``cache``."""
-    environment = dict(os.environ, NUMBA_CACHE_DIR=str(cache))
     start = time.perf_counter()
-    subprocess.run([sys.executable, "-c", RUN, str(CONFIG), str(out), mode], env=environment, check=True,
-                   cwd=ROOT)
+    _fresh(RUN, cache, str(CONFIG), str(out), mode)
     return time.perf_counter() - start
 
 
