@@ -87,11 +87,22 @@ def _cmd_helix(args: argparse.Namespace) -> int:
 
 
 def _cmd_run(args: argparse.Namespace) -> int:
+    from rodbvp.runs.figures import FigureWorker
+
+    figures = FigureWorker.start()  # first: it imports matplotlib while the run imports its own
+    try:
+        return _run(args, figures)
+    finally:
+        if figures is not None:
+            figures.close()
+
+
+def _run(args: argparse.Namespace, figures) -> int:
     from rodbvp.runs.runner import ConfigError, RunError, RunInterrupted, run_config
 
     try:
         folder = run_config(args.config, out=args.out, progress=not args.quiet, resume=args.resume,
-                            overwrite=args.overwrite, precompile=True)
+                            overwrite=args.overwrite, precompile=True, figures=figures)
     except ConfigError as error:
         print(f"rodbvp run: {error}", file=sys.stderr)
         return 2

@@ -1,5 +1,7 @@
-"""Process pools for independent runs (tables, sweeps): a process per core, each with its BLAS
-limited to one thread.
+"""Processes beside the run's: pools for independent runs (tables, sweeps), a process per core,
+each with its BLAS limited to one thread; and helpers started as ``python -m MODULE`` that talk
+to the run's process on their stdin and stdout (:func:`module_process`, :func:`said`), as the
+kernel precompilation and the figure worker do.
 
 The rods' linear algebra is small -- shooting matrices of order 10 to 20, their SVDs and
 exponentials -- and there OpenBLAS's threads do not help, they contend: two table workers on
@@ -14,7 +16,11 @@ from __future__ import annotations
 import importlib
 import multiprocessing
 import os
+import selectors
+import subprocess
+import sys
 from concurrent.futures import ProcessPoolExecutor
+from pathlib import Path
 
 #: The variables that set the thread pools of the BLAS and OpenMP libraries when they load.
 THREAD_VARIABLES = ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS")
@@ -40,3 +46,39 @@ def _one_thread() -> None:
     from threadpoolctl import threadpool_limits
 
     threadpool_limits(limits=1)
+
+
+def module_process(module: str) -> subprocess.Popen:
+    """``python -m module`` in a fresh interpreter (nothing of the caller's script is run again in
+    it), with the package importable from this checkout, its stdin and stdout text pipes and its
+    stderr discarded.  OSError where it cannot be started."""
+    package_root = str(Path(__file__).resolve().parents[1])
+    environment = dict(os.environ, PYTHONPATH=os.pathsep.join(filter(None, (package_root,
+                                                                             os.environ.get("PYTHONPATH")))))
+    return subprocess.Popen([sys.executable, "-m", module], stdin=subprocess.PIPE, stdout=subprocess.PIPE,
+                            stderr=subprocess.DEVNULL, env=environment, text=True)
+
+
+def said(process: subprocess.Popen, line: str, timeout: float) -> bool:
+    """Whether ``process`` says ``line`` on its stdout within ``timeout`` seconds (False if it ends
+    first); without the time limit where pipes cannot be selected on (Windows)."""
+    try:
+        with selectors.DefaultSelector() as selector:
+            selector.register(process.stdout, selectors.EVENT_READ)
+            if not selector.select(timeout):
+                return False
+    except (OSError, ValueError):
+        pass
+    return process.stdout.readline().strip() == line
+
+
+def ended(process: subprocess.Popen, timeout: float) -> None:
+    """Let ``process`` end within ``timeout`` seconds, else kill it; then close its pipes."""
+    try:
+        process.wait(timeout)
+    except subprocess.TimeoutExpired:
+        process.kill()
+        process.wait()
+    for stream in (process.stdin, process.stdout):
+        if stream is not None:
+            stream.close()

@@ -8,7 +8,7 @@ __getattr__, __dir__, __all__ = _lazy(__name__, {
     "trivial_centreline": "rodbvp.plots.shapes",
     "shapes_figure": "rodbvp.plots.shapes",
     "run_shapes": "rodbvp.plots.shapes",
-    "has_centreline": "rodbvp.plots.shapes",
+    "has_centreline": "rodbvp.bvp.shape",
     "helix_loads_figure": "rodbvp.plots.loads",
     "helices_figure": "rodbvp.plots.loads",
     "regenerate": "rodbvp.plots.paper",

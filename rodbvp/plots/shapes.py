@@ -12,14 +12,10 @@ rod, a buckled ring or a deformed helix.
 from __future__ import annotations
 
 from collections.abc import Sequence
+from dataclasses import dataclass
 from pathlib import Path
 
-from matplotlib import colormaps
-from matplotlib.figure import Figure
 import numpy as np
-
-from rodbvp.bvp.shape import centreline as solution_centreline
-from rodbvp.bvp.shape import has_centreline, positions  # noqa: F401
 
 #: Points along the rod at which shapes are drawn.
 SHAPE_POINTS = 301
@@ -35,12 +31,16 @@ VIEW_ELEVATION, VIEW_AZIMUTH = 18.0, -60.0
 
 def centreline(solution, points: int = SHAPE_POINTS) -> np.ndarray:
     """The centreline (3, points) of a :class:`~rodbvp.bvp.solve.Solution`."""
+    from rodbvp.bvp.shape import centreline as solution_centreline
+
     return solution_centreline(solution, np.linspace(-0.5, 0.5, points))
 
 
 def trivial_centreline(solution, points: int = SHAPE_POINTS) -> np.ndarray | None:
     """The centreline of the problem's trivial solution at the solution's parameters (None when
     the problem knows none)."""
+    from rodbvp.bvp.shape import positions
+
     problem = solution.problem
     if problem.trivial is None:
         return None
@@ -94,7 +94,7 @@ def shapes_figure(solutions: Sequence, references: Sequence | None = None, label
     Parameters
     ----------
     solutions : sequence of Solution or of arrays (3, m)
-        Solutions with a centreline (:func:`has_centreline`), or centrelines already computed
+        Solutions with a centreline (:func:`~rodbvp.bvp.shape.has_centreline`), or centrelines already computed
         (a first-order shape, say; give their ``references`` then).
     references : sequence, optional
         One undeformed centreline (3, m) per solution, or None each; default: the problem's
@@ -117,8 +117,27 @@ def shapes_figure(solutions: Sequence, references: Sequence | None = None, label
     -------
     matplotlib.figure.Figure
     """
-    count = len(solutions)
-    if count == 0:
+    return draw_shapes(shape_panels(solutions, references, labels, exaggerate, title, planar), axis, path, columns)
+
+
+@dataclass
+class ShapePanels:
+    """What a shapes figure draws, computed: the centrelines (3, m) of its panels, the undeformed
+    ones (or None), the panels' labels, whether it is drawn in the (x, z) plane, and its title.
+    Drawing needs nothing else (:func:`draw_shapes`): not the solutions, nor their problem's
+    compiled kernels, so that another process can draw it (:mod:`rodbvp.runs.figures`)."""
+
+    curves: list[np.ndarray]
+    references: list[np.ndarray | None]
+    labels: list[str] | None
+    planar: bool
+    title: str | None = None
+
+
+def shape_panels(solutions: Sequence, references: Sequence | None = None, labels: Sequence[str] | None = None,
+                 exaggerate: float = 1.0, title: str | None = None, planar: bool | None = None) -> ShapePanels:
+    """The :class:`ShapePanels` of :func:`shapes_figure` (its parameters)."""
+    if len(solutions) == 0:
         raise ValueError("shapes_figure needs at least one solution")
     given = [isinstance(s, np.ndarray) for s in solutions]
     if planar is None:
@@ -130,7 +149,19 @@ def shapes_figure(solutions: Sequence, references: Sequence | None = None, label
     if exaggerate != 1.0:
         curves = [r + exaggerate * (c - r) if r is not None and r.shape == c.shape else c
                   for c, r in zip(curves, references)]
-    if planar:
+    return ShapePanels(curves, references, None if labels is None else list(labels), bool(planar), title)
+
+
+def draw_shapes(panels: ShapePanels, axis: str | tuple | None = "auto", path: Path | str | None = None,
+                columns: int | None = None):
+    """Draw :class:`ShapePanels` (``axis``, ``path`` and ``columns`` as for :func:`shapes_figure`);
+    returns the matplotlib Figure."""
+    from matplotlib import colormaps
+    from matplotlib.figure import Figure
+
+    curves, references, labels, title = panels.curves, panels.references, panels.labels, panels.title
+    count = len(curves)
+    if panels.planar:
         figure = Figure(figsize=(5.2, 4.0), layout="constrained")
         ax = figure.subplots()
         colours = colormaps["viridis"](np.linspace(0.0, 0.85, count))
@@ -190,7 +221,13 @@ def shapes_figure(solutions: Sequence, references: Sequence | None = None, label
 def run_shapes(folder: Path | str, branch: int | None = None, count: int = 3, path: Path | str | None = None,
                exaggerate: float = 1.0):
     """The shapes at ``count`` points spread along a branch of a run folder (default: its last
-    branch), labelled with the continuation parameter."""
+    branch), labelled with the continuation parameter (:func:`run_shape_panels`)."""
+    return draw_shapes(run_shape_panels(folder, branch, count, exaggerate), path=path)
+
+
+def run_shape_panels(folder: Path | str, branch: int | None = None, count: int = 3,
+                     exaggerate: float = 1.0) -> ShapePanels:
+    """The :class:`ShapePanels` of :func:`run_shapes`."""
     from rodbvp.runs.columns import column
     from rodbvp.runs.runner import RunFolder
 
@@ -204,9 +241,9 @@ def run_shapes(folder: Path | str, branch: int | None = None, count: int = 3, pa
     solutions = [run.solution(branch, int(p)) for p in chosen["point"]]
     symbol = column(run.parameter).symbol or run.parameter
     labels = [f"${symbol}$ = {v:.4g}" for v in chosen["value"]]
-    return shapes_figure(solutions, labels=labels, exaggerate=exaggerate, path=path,
-                         title=f"{run.prepared.problem.name}: branch {branch}")
+    return shape_panels(solutions, labels=labels, exaggerate=exaggerate,
+                        title=f"{run.prepared.problem.name}: branch {branch}")
 
 
-__all__ = ["auto_axis", "centreline", "has_centreline", "positions", "run_shapes", "shapes_figure",
-           "trivial_centreline"]
+__all__ = ["ShapePanels", "auto_axis", "centreline", "draw_shapes", "run_shape_panels", "run_shapes",
+           "shape_panels", "shapes_figure", "trivial_centreline"]

@@ -33,15 +33,13 @@ read, or the worker fails, the kernels are compiled as the run calls them, as be
 
 from __future__ import annotations
 
-import os
 import pickle
-import selectors
-import subprocess
 import sys
-from pathlib import Path
 from typing import TextIO
 
 import numpy as np
+
+from rodbvp.workers import ended, module_process, said
 
 #: How long one phase of the other process may take before the wait is given up (the kernels
 #: are then compiled as the run calls them): a guard against a hung worker, several times the
@@ -87,18 +85,14 @@ def precompile_kernels(force: bool = False, announce: TextIO | None = None) -> b
         return False
     if announce is not None:
         print(ANNOUNCEMENT, file=announce, flush=True)
-    package_root = str(Path(__file__).resolve().parents[2])
-    environment = dict(os.environ, PYTHONPATH=os.pathsep.join(filter(None, (package_root,
-                                                                             os.environ.get("PYTHONPATH")))))
-    worker = subprocess.Popen([sys.executable, "-m", __name__], stdin=subprocess.PIPE, stdout=subprocess.PIPE,
-                              stderr=subprocess.DEVNULL, env=environment, text=True)
+    worker = module_process(__name__)
     try:
         _conditions_share()
         worker.stdin.write(CONDITIONS_DONE + "\n")
         worker.stdin.flush()
-        if _said(worker, EQUATIONS_DONE):
+        if said(worker, EQUATIONS_DONE, PHASE_TIMEOUT):
             _jacobian_share()
-            if _said(worker, COLLOCATION_DONE):
+            if said(worker, COLLOCATION_DONE, PHASE_TIMEOUT):
                 _newton_share()
     except BrokenPipeError:  # the worker ended early: the run compiles what it did not
         pass
@@ -106,27 +100,8 @@ def precompile_kernels(force: bool = False, announce: TextIO | None = None) -> b
         worker.kill()
         raise
     finally:
-        try:
-            worker.wait(PHASE_TIMEOUT)
-        except subprocess.TimeoutExpired:
-            worker.kill()
-            worker.wait()
-        for stream in (worker.stdin, worker.stdout):
-            stream.close()
+        ended(worker, PHASE_TIMEOUT)
     return True
-
-
-def _said(worker: subprocess.Popen, line: str) -> bool:
-    """Whether the worker says ``line`` on its stdout within PHASE_TIMEOUT (False if it ends
-    first); without the time limit where pipes cannot be selected on (Windows)."""
-    try:
-        with selectors.DefaultSelector() as selector:
-            selector.register(worker.stdout, selectors.EVENT_READ)
-            if not selector.select(PHASE_TIMEOUT):
-                return False
-    except (OSError, ValueError):
-        pass
-    return worker.stdout.readline().strip() == line
 
 
 def _worker() -> None:

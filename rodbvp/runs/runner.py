@@ -41,6 +41,7 @@ from pathlib import Path
 
 from rodbvp.continuation.observers import Observer
 from rodbvp.runs.config import DEFAULT_OUTPUT_ROOT, Prepared, RunConfig, check_config, load_config, prepare
+from rodbvp.runs.figures import FigureWorker
 from rodbvp.runs.output import FolderTables
 from rodbvp.runs.precompile import precompile_kernels
 from rodbvp.runs.schema import ConfigError, toml_repr
@@ -69,7 +70,7 @@ class RunInterrupted(KeyboardInterrupt):
 
 def run_config(config: Path | str | Mapping, out: Path | str | None = None, progress: bool = True, *,
                resume: bool = False, overwrite: bool = False, observers: Sequence = (),
-               precompile: bool = False) -> Path:
+               precompile: bool = False, figures: FigureWorker | None = None) -> Path:
     """Run a config: check it, compute branch 1 and the switches, write the tables, summary and
     figures.
 
@@ -91,6 +92,10 @@ def run_config(config: Path | str | Mapping, out: Path | str | None = None, prog
     precompile : bool
         On a cold kernel cache, compile the kernels on two cores before computing
         (:func:`~rodbvp.runs.precompile.precompile_kernels`; ``rodbvp run`` does).
+    figures : FigureWorker, optional
+        A figure worker to draw the figures (:mod:`rodbvp.runs.figures`), started by the caller
+        before its imports, so that it imports matplotlib on the other core meanwhile
+        (``rodbvp run`` does), and closed by the caller.  The figures are the same either way.
 
     Returns
     -------
@@ -127,7 +132,7 @@ def run_config(config: Path | str | Mapping, out: Path | str | None = None, prog
             precompile_kernels(announce=sys.stderr if progress else None)
         with _GentleInterrupt() as gentle:
             run.observers.append(gentle)
-            run.execute()
+            run.execute(figures)
     except KeyboardInterrupt:
         raise RunInterrupted(folder, _interrupted(folder, checked, out)) from None
     except SystemError as error:  # Ctrl-C inside a compiled kernel surfaces as a SystemError
@@ -344,7 +349,9 @@ class _Run:
         self.observers = [StateRecorder(state), *([self.progress] if self.progress else []),
                           *observers]
 
-    def execute(self) -> None:
+    def execute(self, figures: FigureWorker | None = None) -> None:
+        """Compute every unfinished task, then write the summary and the figures (by ``figures``,
+        the run's figure worker, where there is one)."""
         started = time.perf_counter()
         self.state.sessions += 1
         self.state.save()
@@ -361,7 +368,7 @@ class _Run:
             self.state.save()
         from rodbvp.runs.summary import write_summary
 
-        write_summary(self.folder, self.prepared, self.state)
+        write_summary(self.folder, self.prepared, self.state, figures)
         self.state.status = DONE
         self.state.save()
 

@@ -10,10 +10,14 @@ from __future__ import annotations
 import json
 import math
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from rodbvp.runs.predictions import MATCH_RTOL, nearest, predictions
+
+if TYPE_CHECKING:
+    from rodbvp.runs.figures import FigureWorker
 
 #: The summary.md line that carries the timings starts with this (the rest is reproducible).
 TIMING_PREFIX = "Computed in "
@@ -146,13 +150,20 @@ def text(data: dict) -> str:
     return "\n".join(lines) + "\n"
 
 
-def write_summary(folder: Path, prepared, state) -> dict:
-    """Write summary.md, summary.txt, summary.json and the figures; returns the data."""
+def write_summary(folder: Path, prepared, state, figures: FigureWorker | None = None) -> dict:
+    """Write summary.md, summary.txt, summary.json and the figures (by the run's figure worker
+    ``figures`` while the summary files are written, where there is one and it draws them;
+    else here, :mod:`rodbvp.runs.figures`); returns the data."""
+    from rodbvp.runs.figures import draw, figure_data
+
     data = summary_data(folder, prepared, state)
+    shown = figure_data(folder, prepared, state)
+    submitted = figures is not None and figures.submit(shown)
     (folder / "summary.md").write_text(markdown(data))
     (folder / "summary.txt").write_text(text(data))
     (folder / "summary.json").write_text(json.dumps(data, indent=2, default=_plain) + "\n")
-    _figures(folder, prepared, state)
+    if not (submitted and figures.drawn()):
+        draw(shown)
     return data
 
 
@@ -162,22 +173,6 @@ def _plain(value):
     if isinstance(value, np.floating):
         return float(value)
     return str(value)
-
-
-def _figures(folder: Path, prepared, state) -> None:
-    from rodbvp.continuation.branch import read_points, read_special_points
-    from rodbvp.plots.diagrams import bifurcation_diagram
-
-    config = prepared.config
-    points = read_points(folder)
-    origins = {t.branch: (t.parent, t.label) for t in state.tasks if t.kind == "switch"}
-    bifurcation_diagram(points, x=config.plot["x"], y=config.plot["y"], special=read_special_points(folder),
-                        origins=origins, title=config.name, path=folder / "bifurcation.png")
-    if config.plot["shapes"]:
-        from rodbvp.plots.shapes import has_centreline, run_shapes
-
-        if has_centreline(prepared.problem):
-            run_shapes(folder, path=folder / "shapes.png")
 
 
 __all__ = ["TIMING_PREFIX", "markdown", "summary_data", "text", "write_summary"]
