@@ -33,10 +33,12 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parents[1]
 CONFIG = ROOT / "continuation_runs" / "elastica_pinned.toml"
 #: One run as ``rodbvp run CONFIG --out OUT --quiet`` runs it (the console script, its exit
-#: included); the baseline with the two-core precompile switched off.
+#: included); the baseline with the two-core precompile switched off.  Nothing of rodbvp is
+#: imported before the console script in the runs timed as a user's: it starts the figure
+#: worker first, to import matplotlib beside the run's own imports (rodbvp.runs.figures).
 RUN = ("import sys\n"
-       "import rodbvp.runs.runner as runner\n"
        "if sys.argv[3] == 'serial':\n"
+       "    import rodbvp.runs.runner as runner\n"
        "    runner.precompile_kernels = lambda **options: False\n"
        "from rodbvp.cli import console\n"
        "sys.argv = ['rodbvp', 'run', sys.argv[1], '--out', sys.argv[2], '--quiet']\n"
