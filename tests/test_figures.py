@@ -3,6 +3,8 @@ process draws itself, byte for byte, and a worker that cannot draw them leaves t
 
 from __future__ import annotations
 
+import subprocess
+import sys
 from pathlib import Path
 
 import pytest
@@ -51,6 +53,24 @@ def test_a_worker_that_ended_leaves_the_figures_to_the_run(drawn_here: Path, tmp
         worker.close()
     for name in FIGURES:
         assert (folder / name).read_bytes() == (drawn_here / name).read_bytes(), name
+
+
+def test_a_worker_that_does_not_answer_is_killed_and_the_run_draws(drawn_here: Path, tmp_path: Path,
+                                                                   monkeypatch) -> None:
+    # a worker that neither reads its stdin nor answers (hung): the run gives it up after
+    # DRAW_TIMEOUT, kills it and draws the figures itself
+    hung = subprocess.Popen([sys.executable, "-c", "import time; time.sleep(120)"], stdin=subprocess.PIPE,
+                            stdout=subprocess.PIPE, text=True)
+    worker = FigureWorker(hung)
+    monkeypatch.setattr(figures_module, "DRAW_TIMEOUT", 1.0)
+    try:
+        folder = run_config(CONFIG, out=tmp_path / "run", progress=False, figures=worker)
+        assert hung.wait(timeout=5) != 0  # killed (it would sleep on), before the run drew the figures
+    finally:
+        worker.close()
+    for name in FIGURES:
+        assert (folder / name).read_bytes() == (drawn_here / name).read_bytes(), name
+    assert not worker._data.exists()
 
 
 def test_a_worker_given_nothing_ends_at_once_when_closed() -> None:

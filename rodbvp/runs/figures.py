@@ -25,6 +25,7 @@ import os
 import pickle
 import subprocess
 import sys
+import tempfile
 from dataclasses import dataclass
 from pathlib import Path
 from typing import TYPE_CHECKING
@@ -97,6 +98,7 @@ class FigureWorker:
     def __init__(self, process: subprocess.Popen) -> None:
         self.process = process
         self._drawn = False
+        self._data: Path | None = None
 
     @classmethod
     def start(cls) -> FigureWorker | None:
@@ -107,9 +109,17 @@ class FigureWorker:
             return None
 
     def submit(self, data: FigureData) -> bool:
-        """Hand ``data`` to the worker; whether it took it (False: it has ended)."""
+        """Hand ``data`` to the worker; whether it took it (False: it has ended).  The data goes
+        into a temporary file whose name is the one line written to the worker: a line never
+        fills the pipe, so that a worker that does not read (still importing, or hung) cannot
+        hold the run up here (the tables and centrelines of a run pickle to 70 kB and more, a
+        pipe holds 64 kB)."""
+        handle, name = tempfile.mkstemp(prefix="rodbvp-figures-", suffix=".pickle")
+        self._data = Path(name)
         try:
-            pickle.dump(data, self.process.stdin.buffer, protocol=pickle.HIGHEST_PROTOCOL)
+            with open(handle, "wb") as file:
+                pickle.dump(data, file, protocol=pickle.HIGHEST_PROTOCOL)
+            self.process.stdin.write(name + "\n")
             self.process.stdin.close()
         except (OSError, ValueError, pickle.PicklingError):
             return False
@@ -117,16 +127,21 @@ class FigureWorker:
 
     def drawn(self) -> bool:
         """Whether the worker, given its data, says within DRAW_TIMEOUT that it has drawn the
-        figures (else none of its files is to be trusted)."""
+        figures; one that does not is killed, so that it writes none of them any more."""
         self._drawn = said(self.process, DRAWN, DRAW_TIMEOUT)
+        if not self._drawn:
+            self.process.kill()
         return self._drawn
 
     def close(self) -> None:
         """End the worker: at once where it has drawn no figures (a run that failed or did not
-        start, or a worker that did not answer: nothing of it is waited for), else as it ends."""
+        start, or a worker that did not answer: nothing of it is waited for), else as it ends;
+        and remove the data file."""
         if not self._drawn:
             self.process.kill()
         ended(self.process, DRAW_TIMEOUT)
+        if self._data is not None:
+            self._data.unlink(missing_ok=True)
 
 
 def _warm_up() -> None:
@@ -151,17 +166,16 @@ def _warm_up() -> None:
 
 
 def _worker() -> None:
-    """The worker: matplotlib imported and warmed up, then the figures of the FigureData read
-    from stdin; it ends silently when stdin closes without one (the run failed or was
-    interrupted)."""
+    """The worker: matplotlib imported and warmed up, then the figures of the FigureData in the
+    file named on stdin; it ends silently when stdin closes without a name (the run failed or
+    was interrupted)."""
     for module in FIGURE_MODULES:  # imported while the run computes
         importlib.import_module(module)
     _warm_up()
-    try:
-        data = pickle.load(sys.stdin.buffer)
-    except (EOFError, pickle.UnpicklingError):
+    name = sys.stdin.readline().strip()
+    if not name:
         return
-    draw(data)
+    draw(pickle.loads(Path(name).read_bytes()))
     print(DRAWN, flush=True)
     # the figures are written and closed: the interpreter's teardown (matplotlib, pandas) took
     # 0.1-0.3 s more, which the run's process would wait for
