@@ -71,6 +71,6 @@ def test_a_warm_cache_starts_no_worker(monkeypatch: pytest.MonkeyPatch) -> None:
     problem, (t, y, p) = elastica_pinned(1.0, nodes=5)
     problem.fun(t, y, p)
     problem.bc(y[:, 0], y[:, -1], p)
-    monkeypatch.setattr(precompile.subprocess, "Popen", lambda *a, **k: pytest.fail("a worker was started"))
+    monkeypatch.setattr(precompile, "module_process", lambda *a, **k: pytest.fail("a worker was started"))
     assert precompile.cache_is_cold() is False
     assert precompile.precompile_kernels() is False
