@@ -2,6 +2,9 @@
 
 from rodbvp import _lazy
 
+#: Resolution (dots per inch) of every saved figure: 780 x 570 pixels for a bifurcation diagram.
+FIGURE_DPI = 150
+
 __getattr__, __dir__, __all__ = _lazy(__name__, {
     "bifurcation_diagram": "rodbvp.plots.diagrams",
     "centreline": "rodbvp.plots.shapes",

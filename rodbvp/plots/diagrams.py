@@ -13,6 +13,8 @@ from pathlib import Path
 from matplotlib.figure import Figure
 import pandas as pd
 
+from rodbvp.plots import FIGURE_DPI
+
 #: Marker, colour and legend text per special-point type (EPs are drawn small and unlabelled
 #: in the legend only where a branch ends on one).
 MARKERS = {
@@ -100,7 +102,7 @@ def bifurcation_diagram(points: pd.DataFrame, x: str = "value", y: str = "amplit
     ax.grid(alpha=0.3)
     ax.legend(fontsize="small", frameon=False)
     if path is not None:
-        figure.savefig(path, dpi=150)
+        figure.savefig(path, dpi=FIGURE_DPI)
     return figure
 
 

@@ -17,6 +17,8 @@ from pathlib import Path
 from matplotlib.figure import Figure
 import numpy as np
 
+from rodbvp.plots import FIGURE_DPI
+
 #: The families and modes of Figs. 7 and 11.
 PAPER_MODES: dict[str, tuple[int, ...]] = {"I": (1, 2), "II": (1, 3), "III": (1, 2)}
 #: Colour per family (the paper's black, gray, light gray, made distinguishable in colour).
@@ -119,7 +121,7 @@ def helix_loads_figure(modes: Mapping[str, Sequence[int]] = PAPER_MODES, root: s
     figure.suptitle(title or f"Deformed helices of {rod}: zeroth-order loads "
                              f"($L = 2\\pi\\rho_0$, $\\chi_3 = {chi3:.3g}$, {which})")
     if path is not None:
-        figure.savefig(path, dpi=150)
+        figure.savefig(path, dpi=FIGURE_DPI)
     return figure
 
 
@@ -149,7 +151,7 @@ def critical_twist_figure(modes: Mapping[str, Sequence[int]] = PAPER_MODES, chi3
     ax.legend(fontsize="x-small", frameon=False, ncol=2)
     ax.set_title(f"Critical twists of the three families ($\\chi_3 = {chi3:.3g}$, $L = 2\\pi\\rho_0$)")
     if path is not None:
-        figure.savefig(path, dpi=150)
+        figure.savefig(path, dpi=FIGURE_DPI)
     return figure
 
 
@@ -176,7 +178,7 @@ def helices_figure(alphas: Sequence[float] = tuple(np.pi * np.arange(5) / 8), ra
         ax.set_title(rf"$\alpha = {label}$")
     figure.suptitle(r"Helices of length $L = 2\pi\rho_0$; the arrow is the helical axis")
     if path is not None:
-        figure.savefig(path, dpi=150)
+        figure.savefig(path, dpi=FIGURE_DPI)
     return figure
 
 

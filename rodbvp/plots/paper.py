@@ -24,6 +24,8 @@ from pathlib import Path
 
 import numpy as np
 
+from rodbvp.plots import FIGURE_DPI
+
 #: The shipped configs behind the figures.
 CONFIGS = ("elastica_pinned", "greenhill_clamped", "michell_ring")
 #: Tilts of the helix sweep (the paper's pi/64 .. pi/2).
@@ -124,7 +126,7 @@ def regenerate(out: Path | str = "plots", runs: Path | str = "runs/plots", worke
             label=r"exact: $\sqrt{P}\,L = 2K(\sin\frac{\theta_0}{2})$")
     ax.set_xlim(0, 100)
     ax.legend(fontsize="small", frameon=False, loc="center right")
-    figure.savefig(save(out / "elastica_bifurcation.png"), dpi=150)
+    figure.savefig(save(out / "elastica_bifurcation.png"), dpi=FIGURE_DPI)
     for name, title, y, file in (("greenhill_clamped", r"Greenhill's clamped rod ($\chi_3 = 1$, $L = 1$)", "end_Z",
                                   "greenhill_bifurcation.png"),
                                  ("michell_ring", r"Michell's twisted ring ($\chi_3 = 1$, $\rho = 1$)", "amplitude",

@@ -17,6 +17,8 @@ from pathlib import Path
 
 import numpy as np
 
+from rodbvp.plots import FIGURE_DPI
+
 #: Points along the rod at which shapes are drawn.
 SHAPE_POINTS = 301
 #: A reference curve is straight (its axis is its direction) when its second principal extent
@@ -214,7 +216,7 @@ def draw_shapes(panels: ShapePanels, axis: str | tuple | None = "auto", path: Pa
         if title:
             figure.suptitle(title)
     if path is not None:
-        figure.savefig(path, dpi=150)
+        figure.savefig(path, dpi=FIGURE_DPI)
     return figure
 
 

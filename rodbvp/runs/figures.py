@@ -7,10 +7,12 @@ idle meanwhile.  So ``rodbvp run`` starts a figure worker, ``python -m rodbvp.ru
 first of all (:class:`FigureWorker`): while the run imports its own modules, loads its kernels
 and computes, it imports matplotlib, draws a small figure of every kind of element the run's
 figures have, and waits (on a cold kernel cache, before the kernels are compiled on both cores:
-by then it is waiting).  At the end the run's
-process gathers what the figures show (:func:`figure_data`: the tables, and the shapes'
-centrelines, computed with the kernels it has loaded), hands it to the worker, writes the
-summary files and waits for the worker's figures (:func:`rodbvp.runs.summary.write_summary`).
+by then it is waiting).  At the end the run's process gathers what the figures show
+(:func:`figure_data`: the tables, and the shapes' centrelines, computed with the kernels it has
+loaded), hands it to the worker, writes the summary files and waits for the worker's figures
+(:func:`rodbvp.runs.summary.write_summary`).  Warm runs of the README's config took 2.53-2.56 s
+against 3.19-3.88 s without the worker (three alternating pairs; 2.47-2.94 s in five runs of
+``benchmarks/bench_cold_start.py``), and cold ones 23.2-27.0 s against 25.5-27.9 s.
 
 Where the worker cannot be started, ends early, fails or takes longer than DRAW_TIMEOUT, the
 run's process draws the figures itself (:func:`draw`, the worker's own code): the same files,
@@ -44,8 +46,6 @@ DRAWN = "figures drawn"
 DRAW_TIMEOUT = 60.0
 #: The modules that draw a run's figures (:func:`draw`).
 FIGURE_MODULES = ("rodbvp.plots.diagrams", "rodbvp.plots.shapes")
-#: The resolution (dots per inch) of the warm-up figure, the run's figures' own.
-WARM_UP_DPI = 150
 
 
 @dataclass
@@ -151,6 +151,8 @@ def _warm_up() -> None:
     from matplotlib.figure import Figure
     import numpy as np
 
+    from rodbvp.plots import FIGURE_DPI
+
     figure = Figure(figsize=(4.0, 2.0), layout="constrained")
     ax = figure.add_subplot(1, 2, 1)
     ax.plot([0.0, 1.0], [0.0, 1.0], "o-", label="$P$")
@@ -162,7 +164,7 @@ def _warm_up() -> None:
     panel.quiver(0.0, 0.0, 0.0, 0.0, 0.0, 1.0, arrow_length_ratio=0.1)
     panel.set_axis_off()
     figure.suptitle("warm-up")
-    figure.savefig(io.BytesIO(), format="png", dpi=WARM_UP_DPI)
+    figure.savefig(io.BytesIO(), format="png", dpi=FIGURE_DPI)
 
 
 def _worker() -> None:
