@@ -109,14 +109,14 @@ class FigureWorker:
             return None
 
     def submit(self, data: FigureData) -> bool:
-        """Hand ``data`` to the worker; whether it took it (False: it has ended).  The data goes
-        into a temporary file whose name is the one line written to the worker: a line never
-        fills the pipe, so that a worker that does not read (still importing, or hung) cannot
-        hold the run up here (the tables and centrelines of a run pickle to 70 kB and more, a
-        pipe holds 64 kB)."""
-        handle, name = tempfile.mkstemp(prefix="rodbvp-figures-", suffix=".pickle")
-        self._data = Path(name)
+        """Hand ``data`` to the worker; whether it took it (False: it has ended, or no temporary
+        file can be written).  The data goes into a temporary file whose name is the one line
+        written to the worker: a line never fills the pipe, so that a worker that does not read
+        (still importing, or hung) cannot hold the run up here (the tables and centrelines of a
+        run pickle to 70 kB and more, a pipe holds 64 kB)."""
         try:
+            handle, name = tempfile.mkstemp(prefix="rodbvp-figures-", suffix=".pickle")
+            self._data = Path(name)
             with open(handle, "wb") as file:
                 pickle.dump(data, file, protocol=pickle.HIGHEST_PROTOCOL)
             self.process.stdin.write(name + "\n")
