@@ -81,4 +81,7 @@ def ended(process: subprocess.Popen, timeout: float) -> None:
         process.wait()
     for stream in (process.stdin, process.stdout):
         if stream is not None:
-            stream.close()
+            try:
+                stream.close()
+            except OSError:  # what was left in the buffer for a process that has ended
+                pass

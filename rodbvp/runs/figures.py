@@ -76,7 +76,8 @@ def figure_data(folder: Path, prepared, state) -> FigureData:
 
         shapes = run_shape_panels(folder)
     origins = {t.branch: (t.parent, t.label) for t in state.tasks if t.kind == "switch"}
-    return FigureData(Path(folder), read_points(folder), read_special_points(folder), config.plot["x"],
+    # absolute: the worker may not share the caller's working directory
+    return FigureData(Path(folder).resolve(), read_points(folder), read_special_points(folder), config.plot["x"],
                       config.plot["y"], config.name, origins, shapes)
 
 
