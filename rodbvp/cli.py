@@ -27,6 +27,9 @@ import numpy as np
 HELIX_RESIDUAL_POINTS = 2001
 #: Where the config schema is described.
 REFERENCE = "docs/CONFIG.md (or `rodbvp reference`; `rodbvp kinds` lists the problem kinds)"
+#: The files ``rodbvp run`` names after its summary, those of them that the folder holds
+#: (shapes.png is drawn for problems with a centreline, points.parquet written where pyarrow is).
+RUN_OUTPUTS = ("summary.md", "points.csv", "special_points.csv", "bifurcation.png", "shapes.png", "points.parquet")
 
 
 def helix_report(alpha: float, rho: float, chi3: float, s3: float, c3: float = 0.0) -> dict:
@@ -119,7 +122,8 @@ def _run(args: argparse.Namespace, figures) -> int:
         summary = folder / "summary.txt"
         if summary.exists():
             print(summary.read_text(), end="")
-        print(f"output folder: {folder}  (summary.md, points.csv, special_points.csv, bifurcation.png)")
+        written = [name for name in RUN_OUTPUTS if (folder / name).exists()]
+        print(f"output folder: {folder}  ({', '.join(written)})")
     return 0
 
 
