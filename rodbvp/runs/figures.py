@@ -178,7 +178,10 @@ def _worker() -> None:
     name = sys.stdin.readline().strip()
     if not name:
         return
-    draw(pickle.loads(Path(name).read_bytes()))
+    file = Path(name)
+    data = pickle.loads(file.read_bytes())
+    file.unlink(missing_ok=True)  # read: the run's process removes it too, in case this one fails first
+    draw(data)
     print(DRAWN, flush=True)
     # the figures are written and closed: the interpreter's teardown (matplotlib, pandas) took
     # 0.1-0.3 s more, which the run's process would wait for
