@@ -180,7 +180,7 @@ def _worker() -> None:
         return
     file = Path(name)
     data = pickle.loads(file.read_bytes())
-    file.unlink(missing_ok=True)  # read: the run's process removes it too, in case this one fails first
+    file.unlink(missing_ok=True)  # read; the run's process removes it where a worker ends before this
     draw(data)
     print(DRAWN, flush=True)
     # the figures are written and closed: the interpreter's teardown (matplotlib, pandas) took
