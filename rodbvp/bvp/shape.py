@@ -12,6 +12,7 @@ import numpy as np
 
 from rodbvp.bvp.problem import BoundaryValueProblem
 from rodbvp.bvp.solve import Solution
+from rodbvp.equations.layout import StateLayout
 
 
 def has_centreline(problem: BoundaryValueProblem) -> bool:
@@ -20,11 +21,14 @@ def has_centreline(problem: BoundaryValueProblem) -> bool:
     return bool(layout.frame or layout.planar or layout.cylindrical)
 
 
-def positions(problem: BoundaryValueProblem, y: np.ndarray, s: np.ndarray, nu: float) -> np.ndarray:
-    """The centreline (3, m) of states ``y`` (n, m) of ``problem`` at arclengths ``s``."""
+def positions(problem: BoundaryValueProblem, y: np.ndarray, s: np.ndarray, nu: float,
+              in_space: tuple[StateLayout, np.ndarray] | None = None) -> np.ndarray:
+    """The centreline (3, m) of states ``y`` (n, m) of ``problem`` at arclengths ``s``;
+    ``in_space``: their :meth:`~rodbvp.equations.layout.StateLayout.material_states` at ``s``,
+    where the caller has them."""
     layout, equations = problem.equations.layout, problem.equations
     s = np.asarray(s, dtype=float)
-    material, states = layout.material_states(y, s)
+    material, states = layout.material_states(y, s) if in_space is None else in_space
     if layout.frame:
         return states[material.rows("X", "Y", "Z")]
     # filled in place: np.vstack of the three rows cost more than the rest of the function

@@ -6,18 +6,21 @@ the amplitude, the layout's own measures (:func:`layout_measures`), the test fun
 user events.
 
 The **displacement** is the largest distance of the centreline from the trivial solution's at
-the same parameters (a length).  The **amplitude** is the largest change of the material curvatures (kappa_1, kappa_2, kappa_3)
-along the rod: from the problem's trivial solution at the same parameters where the problem
-knows one (helix, straight rod, ring: 0 on the trivial branch, growing on a bifurcated one,
-continuous at the branch point), otherwise from the first point of the root branch (a
-switched branch keeps its parent's reference, so its amplitude starts at the BP's).
+the same parameters (a length).  The **amplitude** is the largest change of the material
+curvatures (kappa_1, kappa_2, kappa_3) along the rod: from the problem's trivial solution at
+the same parameters where the problem knows one (helix, straight rod, ring: 0 on the trivial
+branch, growing on a bifurcated one, continuous at the branch point), otherwise from the first
+point of the root branch (a switched branch keeps its parent's reference, so its amplitude
+starts at the BP's).
 """
 
 from __future__ import annotations
 
+from dataclasses import dataclass
+
 import numpy as np
 
-from rodbvp.bvp.problem import T_END, T_START, BoundaryValueProblem, TrivialState
+from rodbvp.bvp.problem import T_END, T_START, BoundaryValueProblem
 from rodbvp.bvp.solve import Solution
 from rodbvp.equations.layout import StateLayout
 
@@ -26,12 +29,50 @@ AMPLITUDE_POINTS = 201
 _AMPLITUDE_GRID = np.linspace(T_START, T_END, AMPLITUDE_POINTS)
 
 
-def material_curvatures(solution: Solution, t: np.ndarray, states: np.ndarray | None = None) -> np.ndarray:
-    """(kappa_1, kappa_2, kappa_3) in the material frame at t, whatever the layout (3, m);
-    ``states``: the solution's at t, where the caller has them."""
-    states = solution(t) if states is None else states
-    material, states = solution.problem.equations.layout.material_states(states, solution.length * t)
+@dataclass
+class ShapeSamples:
+    """What the shape measures of a point read (:func:`amplitude`, :func:`displacement`), each
+    computed once: the solution's states on the grid of AMPLITUDE_POINTS and the same in space
+    (:meth:`~rodbvp.equations.layout.StateLayout.material_states`), and where the problem knows
+    its trivial solution, that solution's states there, in space, and its tension and length
+    (``held``).  Each measure had turned the states into space itself: five turns of the same
+    two arrays in a row of a frame layout, 60 % of its time (a row of the pinned helix took
+    805 us)."""
+
+    states: np.ndarray
+    in_space: tuple[StateLayout, np.ndarray]
+    trivial_states: np.ndarray | None = None
+    trivial_in_space: tuple[StateLayout, np.ndarray] | None = None
+    held: dict[str, float] | None = None
+
+
+def shape_samples(solution: Solution, problem: BoundaryValueProblem) -> ShapeSamples:
+    """The :class:`ShapeSamples` of ``solution`` (a solution of the extended ``problem``, which
+    gives the trivial solution)."""
+    t = _AMPLITUDE_GRID
+    layout = solution.problem.equations.layout
+    states = solution(t)
+    samples = ShapeSamples(states, layout.material_states(states, solution.length * t))
+    if problem.trivial is not None:
+        trivial = problem.trivial(solution.parameters)
+        extended = solution.problem
+        unknowns = np.array([trivial.unknowns.get(n, p) for n, p in zip(extended.unknowns, solution.p)])
+        samples.held = dict(zip(extended.parameter_names, extended.full_parameters(unknowns)))
+        samples.trivial_states = trivial.states(t)
+        samples.trivial_in_space = layout.material_states(samples.trivial_states, samples.held["L"] * t)
+    return samples
+
+
+def _curvatures(in_space: tuple[StateLayout, np.ndarray]) -> np.ndarray:
+    """(kappa_1, kappa_2, kappa_3) of states in space (3, m): the material frame's, whatever the
+    layout (the turn into space moves no curvature, at any arclength)."""
+    material, states = in_space
     return material.core(states)[:3]
+
+
+def material_curvatures(solution: Solution, t: np.ndarray) -> np.ndarray:
+    """(kappa_1, kappa_2, kappa_3) in the material frame at t, whatever the layout (3, m)."""
+    return _curvatures(solution.problem.equations.layout.material_states(solution(t), solution.length * t))
 
 
 def amplitude_reference(solution: Solution, problem: BoundaryValueProblem) -> np.ndarray | None:
@@ -42,51 +83,33 @@ def amplitude_reference(solution: Solution, problem: BoundaryValueProblem) -> np
     return material_curvatures(solution, _AMPLITUDE_GRID)
 
 
-def trivial_on_grid(solution: Solution, problem: BoundaryValueProblem) -> tuple[TrivialState, np.ndarray] | None:
-    """The problem's trivial solution at the parameters of ``solution`` and its states on the
-    grid of AMPLITUDE_POINTS (what :func:`amplitude` and :func:`displacement` compare with);
-    None where the problem knows none."""
-    if problem.trivial is None:
-        return None
-    trivial = problem.trivial(solution.parameters)
-    return trivial, trivial.states(_AMPLITUDE_GRID)
-
-
 def amplitude(solution: Solution, problem: BoundaryValueProblem, reference: np.ndarray | None,
-              states: np.ndarray | None = None, trivial: tuple[TrivialState, np.ndarray] | None = None) -> float:
+              samples: ShapeSamples | None = None) -> float:
     """The amplitude of :mod:`this module's <rodbvp.continuation.measures>` docstring
-    (``states``: the solution's on the grid of AMPLITUDE_POINTS, ``trivial``: the
-    :func:`trivial_on_grid`, where the caller has them)."""
-    t = _AMPLITUDE_GRID
-    core = material_curvatures(solution, t, states)
+    (``samples``: the :func:`shape_samples`, where the caller has them)."""
+    samples = shape_samples(solution, problem) if samples is None else samples
+    core = _curvatures(samples.in_space)
     if problem.trivial is not None:
-        _, trivial_states = trivial_on_grid(solution, problem) if trivial is None else trivial
-        layout = problem.equations.layout
-        material, states = layout.material_states(trivial_states, solution.length * t)
-        reference = material.core(states)[:3]
+        reference = _curvatures(samples.trivial_in_space)
     if reference is None:
         return 0.0
     return float(np.abs(core - reference).max())
 
 
-def displacement(solution: Solution, problem: BoundaryValueProblem, states: np.ndarray | None = None,
-                 trivial: tuple[TrivialState, np.ndarray] | None = None) -> float:
+def displacement(solution: Solution, problem: BoundaryValueProblem, samples: ShapeSamples | None = None) -> float:
     """The largest distance of the centreline from the trivial solution's at the same
     parameters (in length units; NaN where the problem knows no trivial branch or the layout
     reconstructs no centreline): the geometric amplitude of a deformed helix, ring or rod
-    (``states``, ``trivial``: as in :func:`amplitude`)."""
-    from rodbvp.bvp.shape import centreline, positions
+    (``samples``: as in :func:`amplitude`)."""
+    from rodbvp.bvp.shape import positions
 
     if problem.trivial is None:
         return float("nan")
-    t = _AMPLITUDE_GRID
-    trivial, trivial_states = trivial_on_grid(solution, problem) if trivial is None else trivial
-    extended = solution.problem
-    unknowns = np.array([trivial.unknowns.get(n, p) for n, p in zip(extended.unknowns, solution.p)])
-    held = dict(zip(extended.parameter_names, extended.full_parameters(unknowns)))  # the trivial state's
+    samples = shape_samples(solution, problem) if samples is None else samples
+    t, held, extended = _AMPLITUDE_GRID, samples.held, solution.problem
     try:
-        reference = positions(extended, trivial_states, held["L"] * t, held["nu"])
-        offset = centreline(solution, t, states) - reference
+        reference = positions(extended, samples.trivial_states, held["L"] * t, held["nu"], samples.trivial_in_space)
+        offset = positions(extended, samples.states, solution.length * t, solution.nu, samples.in_space) - reference
         return float(np.sqrt(np.add.reduce(offset * offset, axis=0)).max())  # np.linalg.norm's sum, undispatched
     except ValueError:
         return float("nan")
@@ -110,8 +133,8 @@ def layout_measures(layout: StateLayout) -> list[str]:
 
 def layout_values(solution: Solution, states: np.ndarray | None = None) -> dict[str, float]:
     """The layout's own columns (:func:`layout_measures`) at ``solution``, from one evaluation of
-    its two ends in space (a helical layout's rows turned forward); ``states``: as in
-    :func:`amplitude`."""
+    its two ends in space (a helical layout's rows turned forward); ``states``: the solution's
+    on the grid of AMPLITUDE_POINTS (:attr:`ShapeSamples.states`), where the caller has them."""
     layout = solution.problem.equations.layout
     ends = np.array([T_START, T_END])
     in_space = layout.material_states(solution(ends), solution.length * ends)[1]
@@ -131,13 +154,13 @@ def table_row(branch, point, step: int, index: int, problem: BoundaryValueProble
         branch.reference = amplitude_reference(sol, problem)
     bracket = next(((sp.bracket[0], sp.bracket[1]) for sp in branch.special
                     if sp.index == index), ("", ""))
-    states, trivial = sol(_AMPLITUDE_GRID), trivial_on_grid(sol, problem)  # the shape measures' samples
+    samples = shape_samples(sol, problem)
     return {"branch": branch.id, "point": index, "label": point.label or "", "type": point.type,
             "status": "located" if point.type else "", "step": step, "ds": point.ds,
             "parameter": branch.parameter, "value": point.parameter, **sol.loads(), **sol.parameters,
-            "amplitude": amplitude(sol, problem, branch.reference, states, trivial),
-            "displacement": displacement(sol, problem, states, trivial),
-            **layout_values(sol, states),
+            "amplitude": amplitude(sol, problem, branch.reference, samples),
+            "displacement": displacement(sol, problem, samples),
+            **layout_values(sol, samples.states),
             "bp_test": point.bp_test, "sigma_min": point.sigma_min, "lp_test": point.lp_test,
             "kernel_dimension": point.kernel_dimension, "niter": sol.niter, "tol": point.tol,
             "error": point.error if np.isfinite(point.error) else "", **point.events,
