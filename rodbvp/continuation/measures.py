@@ -131,17 +131,20 @@ def layout_measures(layout: StateLayout) -> list[str]:
     return list(_end_measures(layout)) + (["rho_range"] if layout.cylindrical else [])
 
 
-def layout_values(solution: Solution, states: np.ndarray | None = None) -> dict[str, float]:
-    """The layout's own columns (:func:`layout_measures`) at ``solution``, from one evaluation of
-    its two ends in space (a helical layout's rows turned forward); ``states``: the solution's
-    on the grid of AMPLITUDE_POINTS (:attr:`ShapeSamples.states`), where the caller has them."""
+def layout_values(solution: Solution, samples: ShapeSamples | None = None) -> dict[str, float]:
+    """The layout's own columns (:func:`layout_measures`) at ``solution``, from its two ends in
+    space (a helical layout's rows turned forward), the first and last of the samples' grid
+    (``samples``: as in :func:`amplitude`; else the two ends alone are evaluated)."""
     layout = solution.problem.equations.layout
-    ends = np.array([T_START, T_END])
-    in_space = layout.material_states(solution(ends), solution.length * ends)[1]
-    values = {name: float(in_space[layout.material.row(state), 0 if t == T_START else 1])
+    if samples is None:
+        ends = np.array([T_START, T_END])
+        in_space = layout.material_states(solution(ends), solution.length * ends)[1]
+    else:
+        in_space = samples.in_space[1]
+    values = {name: float(in_space[layout.material.row(state), 0 if t == T_START else -1])
               for name, (state, t) in _end_measures(layout).items()}
     if layout.cylindrical:
-        states = solution(_AMPLITUDE_GRID) if states is None else states
+        states = solution(_AMPLITUDE_GRID) if samples is None else samples.states
         rho = solution.problem.equations.cylindrical_radius(states, solution.nu)
         values["rho_range"] = float(rho.max() - rho.min())
     return values
@@ -160,7 +163,7 @@ def table_row(branch, point, step: int, index: int, problem: BoundaryValueProble
             "parameter": branch.parameter, "value": point.parameter, **sol.loads(), **sol.parameters,
             "amplitude": amplitude(sol, problem, branch.reference, samples),
             "displacement": displacement(sol, problem, samples),
-            **layout_values(sol, samples.states),
+            **layout_values(sol, samples),
             "bp_test": point.bp_test, "sigma_min": point.sigma_min, "lp_test": point.lp_test,
             "kernel_dimension": point.kernel_dimension, "niter": sol.niter, "tol": point.tol,
             "error": point.error if np.isfinite(point.error) else "", **point.events,
