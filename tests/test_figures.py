@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import subprocess
 import sys
+import tempfile
 from pathlib import Path
 
 import pytest
@@ -63,6 +64,7 @@ def test_a_worker_that_does_not_answer_is_killed_and_the_run_draws(drawn_here: P
                             stdout=subprocess.PIPE, text=True)
     worker = FigureWorker(hung)
     monkeypatch.setattr(figures_module, "DRAW_TIMEOUT", 1.0)
+    data_files = set(Path(tempfile.gettempdir()).glob("rodbvp-figures-*"))
     try:
         folder = run_config(CONFIG, out=tmp_path / "run", progress=False, figures=worker)
         assert hung.wait(timeout=5) != 0  # killed (it would sleep on), before the run drew the figures
@@ -70,7 +72,7 @@ def test_a_worker_that_does_not_answer_is_killed_and_the_run_draws(drawn_here: P
         worker.close()
     for name in FIGURES:
         assert (folder / name).read_bytes() == (drawn_here / name).read_bytes(), name
-    assert not worker._data.exists()
+    assert set(Path(tempfile.gettempdir()).glob("rodbvp-figures-*")) == data_files  # its data file removed
 
 
 def test_a_worker_given_nothing_ends_at_once_when_closed() -> None:
