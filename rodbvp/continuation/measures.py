@@ -47,8 +47,8 @@ class ShapeSamples:
 
 
 def shape_samples(solution: Solution, problem: BoundaryValueProblem) -> ShapeSamples:
-    """The :class:`ShapeSamples` of ``solution`` (a solution of the extended ``problem``, which
-    gives the trivial solution)."""
+    """The :class:`ShapeSamples` of ``solution``, a solution of the extended problem of the
+    branch's ``problem`` (which gives the trivial solution)."""
     t = _AMPLITUDE_GRID
     layout = solution.problem.equations.layout
     states = solution(t)
