@@ -64,10 +64,10 @@ class FigureData:
     shapes: ShapePanels | None
 
 
-def figure_data(folder: Path, prepared, state) -> FigureData:
-    """The :class:`FigureData` of the run in ``folder`` (its prepared config and state)."""
+def figure_data(folder: Path, prepared, state, tables: tuple[pd.DataFrame, pd.DataFrame]) -> FigureData:
+    """The :class:`FigureData` of the run in ``folder`` (its prepared config and state, and its
+    tables as read, :func:`rodbvp.runs.summary.read_tables`)."""
     from rodbvp.bvp.shape import has_centreline
-    from rodbvp.continuation.branch import read_points, read_special_points
 
     config = prepared.config
     shapes = None
@@ -76,9 +76,10 @@ def figure_data(folder: Path, prepared, state) -> FigureData:
 
         shapes = run_shape_panels(folder)
     origins = {t.branch: (t.parent, t.label) for t in state.tasks if t.kind == "switch"}
-    # absolute: the worker may not share the caller's working directory
-    return FigureData(Path(folder).resolve(), read_points(folder), read_special_points(folder), config.plot["x"],
-                      config.plot["y"], config.name, origins, shapes)
+    points, special = tables
+    # the folder absolute: the worker may not share the caller's working directory
+    return FigureData(Path(folder).resolve(), points, special, config.plot["x"], config.plot["y"], config.name,
+                      origins, shapes)
 
 
 def draw(data: FigureData) -> None:

@@ -17,6 +17,8 @@ import numpy as np
 from rodbvp.runs.predictions import MATCH_RTOL, nearest, predictions
 
 if TYPE_CHECKING:
+    import pandas as pd
+
     from rodbvp.runs.figures import FigureWorker
 
 #: The summary.md line that carries the timings starts with this (the rest is reproducible).
@@ -40,13 +42,18 @@ def _integer(value) -> str:
         return ""
 
 
-def summary_data(folder: Path, prepared, state) -> dict:
-    """The summary as data (the contents of summary.json)."""
+def read_tables(folder: Path) -> tuple[pd.DataFrame, pd.DataFrame]:
+    """(points.csv, special_points.csv) of the run in ``folder``, as the summary and the figures read them."""
     from rodbvp.continuation.branch import read_points, read_special_points
 
+    return read_points(folder), read_special_points(folder)
+
+
+def summary_data(folder: Path, prepared, state, tables: tuple[pd.DataFrame, pd.DataFrame] | None = None) -> dict:
+    """The summary as data (the contents of summary.json); ``tables``: the :func:`read_tables` of
+    ``folder``, where the caller has them."""
     config = prepared.config
-    points = read_points(folder)
-    special = read_special_points(folder)
+    points, special = read_tables(folder) if tables is None else tables
     domain = prepared.problem.domain.get(config.parameter)
     predicted = predictions(config.kind.name, config.problem, config.parameter, config.settings.bounds, domain)
     branches = []
@@ -156,8 +163,9 @@ def write_summary(folder: Path, prepared, state, figures: FigureWorker | None = 
     else here, :mod:`rodbvp.runs.figures`); returns the data."""
     from rodbvp.runs.figures import draw, figure_data
 
-    data = summary_data(folder, prepared, state)
-    shown = figure_data(folder, prepared, state)
+    tables = read_tables(folder)  # once, for the summary and the figures
+    data = summary_data(folder, prepared, state, tables)
+    shown = figure_data(folder, prepared, state, tables)
     submitted = figures is not None and figures.submit(shown)
     (folder / "summary.md").write_text(markdown(data))
     (folder / "summary.txt").write_text(text(data))
@@ -175,4 +183,4 @@ def _plain(value):
     return str(value)
 
 
-__all__ = ["TIMING_PREFIX", "markdown", "summary_data", "text", "write_summary"]
+__all__ = ["TIMING_PREFIX", "markdown", "read_tables", "summary_data", "text", "write_summary"]
