@@ -20,8 +20,12 @@ import json
 import math
 import sys
 from collections.abc import Sequence
+from typing import TYPE_CHECKING
 
 import numpy as np
+
+if TYPE_CHECKING:
+    from rodbvp.runs.figures import FigureWorker
 
 #: Mesh points of the fine grid on which ``rodbvp helix`` evaluates the residual.
 HELIX_RESIDUAL_POINTS = 2001
@@ -100,7 +104,7 @@ def _cmd_run(args: argparse.Namespace) -> int:
             figures.close()
 
 
-def _run(args: argparse.Namespace, figures) -> int:
+def _run(args: argparse.Namespace, figures: FigureWorker | None) -> int:
     from rodbvp.runs.runner import ConfigError, RunError, RunInterrupted, run_config
 
     try:
