@@ -209,18 +209,25 @@ def _mirk6_jacobian_blocks(h, df_dy, df_dy_stages, df_dp, df_dp_stages, X, V, B)
     df/dy, df/dp at stage r (the nodes for r = 0, 1), dY_r/dy_i = (1 - v_r) I + h sum_s X_rs A_s
     dY_s/dy_i (and alike for y_i+1, with v_r; for p, h sum_s X_rs (A_s dY_s/dp + B_s)), and
     D0 = -I - h sum_r b_r A_r dY_r/dy_i, D1 = I - h sum_r b_r A_r dY_r/dy_i+1,
-    P = -h sum_r b_r (A_r dY_r/dp + B_r)."""
+    P = -h sum_r b_r (A_r dY_r/dp + B_r).
+
+    At the nodes dY_0 = [I | 0 | 0] and dY_1 = [0 | I | 0], so A_s dY_s is A_s in the columns of its
+    node and zero elsewhere: those stages add to the interior ones in n columns, not 2n + k.  The
+    sums keep the order of the full products and drop only terms that are zero (products with the
+    zeros of dY_0, dY_1 and of A), so every block carries the same bits as with the full products,
+    in about 0.8 of the time (the elastica's 101 nodes: 127 against 98 us; Greenhill's: 486
+    against 402 us)."""
     n, _, m = df_dy.shape
     k = df_dp.shape[1]
     stages = B.size
+    width = 2 * n + k  # the columns of dY: y_i, y_i+1, p
     D0 = np.empty((m - 1, n, n))
     D1 = np.empty((m - 1, n, n))
     P = np.empty((m - 1, n, k))
     A = np.empty((stages, n, n))
     Bs = np.empty((stages, n, k))
-    # the stages' derivatives in (y_i, y_i+1, p): columns 0..n-1, n..2n-1, 2n..2n+k-1
-    dY = np.zeros((stages, n, 2 * n + k))
-    AdY = np.empty((stages, n, 2 * n + k))
+    dY = np.zeros((stages, n, width))
+    AdY = np.zeros((stages, n, width))
     for i in range(m - 1):
         hi = h[i]
         for r in range(n):
@@ -234,40 +241,37 @@ def _mirk6_jacobian_blocks(h, df_dy, df_dy_stages, df_dp, df_dp_stages, X, V, B)
                 Bs[1, r, c] = df_dp[r, c, i + 1]
                 for s in range(2, stages):
                     Bs[s, r, c] = df_dp_stages[s - 2, r, c, i]
-        dY[:] = 0.0
-        for r in range(n):
-            dY[0, r, r] = 1.0
-            dY[1, r, n + r] = 1.0
-        for st in range(stages):
-            if st >= 2:
-                for r in range(n):
-                    dY[st, r, r] = 1.0 - V[st]
-                    dY[st, r, n + r] = V[st]
-                    for s in range(st):
-                        weight = hi * X[st, s]
-                        if weight != 0.0:
-                            for c in range(2 * n + k):
-                                dY[st, r, c] += weight * AdY[s, r, c]
-                            for c in range(k):
-                                dY[st, r, 2 * n + c] += weight * Bs[s, r, c]
-            # A_st dY_st, over the nonzeros of A (the frame rows are sparse); at the nodes dY is
-            # [I | 0 | 0] or [0 | I | 0], and A_st dY_st is A_st in its columns
+        for st in range(2, stages):
             for r in range(n):
-                for c in range(2 * n + k):
+                for c in range(width):
+                    dY[st, r, c] = 0.0
+                dY[st, r, r] = 1.0 - V[st]
+                dY[st, r, n + r] = V[st]
+                for s in range(st):
+                    weight = hi * X[st, s]
+                    if weight == 0.0:
+                        continue
+                    if s < 2:  # A_s dY_s: A_s in the columns of node s
+                        for c in range(n):
+                            dY[st, r, s * n + c] += weight * A[s, r, c]
+                    else:
+                        for c in range(width):
+                            dY[st, r, c] += weight * AdY[s, r, c]
+                    for c in range(k):
+                        dY[st, r, 2 * n + c] += weight * Bs[s, r, c]
+            # A_st dY_st, over the nonzeros of A (the frame rows are sparse)
+            for r in range(n):
+                for c in range(width):
                     AdY[st, r, c] = 0.0
-                if st < 2:
-                    for c in range(n):
-                        AdY[st, r, st * n + c] = A[st, r, c]
-                    continue
                 for q in range(n):
                     a = A[st, r, q]
                     if a != 0.0:
-                        for c in range(2 * n + k):
+                        for c in range(width):
                             AdY[st, r, c] += a * dY[st, q, c]
         for r in range(n):
             for c in range(n):
-                total0, total1 = 0.0, 0.0
-                for st in range(stages):
+                total0, total1 = B[0] * A[0, r, c], B[1] * A[1, r, c]
+                for st in range(2, stages):
                     total0 += B[st] * AdY[st, r, c]
                     total1 += B[st] * AdY[st, r, n + c]
                 D0[i, r, c] = -hi * total0
@@ -275,8 +279,8 @@ def _mirk6_jacobian_blocks(h, df_dy, df_dy_stages, df_dp, df_dp_stages, X, V, B)
             D0[i, r, r] -= 1.0
             D1[i, r, r] += 1.0
             for c in range(k):
-                total = 0.0
-                for st in range(stages):
+                total = B[0] * Bs[0, r, c] + B[1] * Bs[1, r, c]
+                for st in range(2, stages):
                     total += B[st] * (AdY[st, r, 2 * n + c] + Bs[st, r, c])
                 P[i, r, c] = -hi * total
     return D0, D1, P
