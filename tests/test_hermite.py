@@ -103,20 +103,31 @@ def test_bad_nodes_are_refused(nodes_and_data, bad):
         HermiteInterpolant(t, y, slopes, curvatures)
 
 
-def test_the_interval_search_is_numpys_searchsorted(nodes_and_data):
-    """The bisection that stands in for np.searchsorted(t, x, side="right") - 1 gives NumPy's index
-    at the nodes themselves, between them and beyond both ends."""
-    from rodbvp.bvp.hermite import _interval_of
-
-    t = nodes_and_data[0]
-    x = np.concatenate([t, 0.5 * (t[1:] + t[:-1]), [-1.0, -0.5 - 1e-12, 0.5 + 1e-12, 2.0],
-                        np.nextafter(t, -np.inf), np.nextafter(t, np.inf)])
-    assert [_interval_of(t, xj) for xj in x] == list(np.searchsorted(t, x, side="right") - 1)
+def test_points_in_any_order_take_the_intervals_of_increasing_ones(nodes_and_data):
+    """Points in increasing order walk the intervals one after another; shuffled, each is found by
+    bisection: at the nodes themselves, their neighbouring floats, between nodes and beyond both
+    ends, both ways give the same bits (an interval off by one at a node would differ by
+    round-off), and scipy's values."""
+    t, y, slopes = nodes_and_data
+    x = np.unique(np.concatenate([t, 0.5 * (t[1:] + t[:-1]), [-1.0, -0.5 - 1e-12, 0.5 + 1e-12, 2.0],
+                                  np.nextafter(t, -np.inf), np.nextafter(t, np.inf)]))
+    shuffled = np.random.default_rng(7).permutation(x.size)
+    for interpolant in (HermiteInterpolant(t, y, slopes),
+                        HermiteInterpolant(t, y, slopes, np.random.default_rng(8).normal(size=y.shape))):
+        values, derivatives = interpolant.with_derivatives(x)
+        values_shuffled, derivatives_shuffled = interpolant.with_derivatives(x[shuffled])
+        assert np.array_equal(values_shuffled, values[:, shuffled])
+        assert np.array_equal(derivatives_shuffled, derivatives[:, shuffled])
+    reference = CubicHermiteSpline(t, y, slopes, axis=1)
+    assert np.abs(HermiteInterpolant(t, y, slopes)(x) - reference(x)).max() <= 1e-13 * np.abs(reference(x)).max()
 
 
 def test_read_only_points_take_the_compiled_kernel_of_writable_ones(nodes_and_data):
     """Points in a read-only array (the cached check and variational grids) give the values of the
-    same points in a writable one, through the one compiled specialisation."""
+    same points in a writable one, through the one compiled specialisation.  The kernel's own
+    signatures are read: a specialisation for read-only points would come from the on-disk cache
+    once it has been compiled, and loading it raises no compile event that a public probe could
+    see."""
     from rodbvp.bvp.hermite import _evaluate_quintic
 
     t, y, slopes = nodes_and_data
