@@ -16,9 +16,9 @@ from __future__ import annotations
 import importlib
 import multiprocessing
 import os
-import selectors
 import subprocess
 import sys
+import threading
 from concurrent.futures import ProcessPoolExecutor
 from pathlib import Path
 
@@ -60,16 +60,24 @@ def module_process(module: str) -> subprocess.Popen:
 
 
 def said(process: subprocess.Popen, line: str, timeout: float) -> bool:
-    """Whether ``process`` says ``line`` on its stdout within ``timeout`` seconds (False if it ends
-    first); without the time limit where pipes cannot be selected on (Windows)."""
-    try:
-        with selectors.DefaultSelector() as selector:
-            selector.register(process.stdout, selectors.EVENT_READ)
-            if not selector.select(timeout):
-                return False
-    except (OSError, ValueError):
-        pass
-    return process.stdout.readline().strip() == line
+    """Whether ``process`` says ``line`` on its stdout within ``timeout`` seconds: False where it
+    says something else, ends first, or has not finished a line by then (a process that wrote
+    half a line and hung, which a wait for the pipe to be readable would not catch).  The line is
+    read by a thread, the one way to put a time limit on reading a pipe on every platform
+    (Windows cannot select on pipes); after False the caller kills the process, which ends the
+    thread's read."""
+    heard: list[str] = []
+
+    def read() -> None:
+        try:
+            heard.append(process.stdout.readline())
+        except (OSError, ValueError):  # the pipe closed under the read (:func:`ended`)
+            pass
+
+    reader = threading.Thread(target=read, daemon=True)
+    reader.start()
+    reader.join(timeout)
+    return bool(heard) and heard[0].strip() == line
 
 
 def ended(process: subprocess.Popen, timeout: float) -> None:
